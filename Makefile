@@ -1,0 +1,34 @@
+# Thin front door. Everything real lives in CMake (CMakePresets.json).
+PY := /usr/bin/python3
+JOBS ?= 2
+
+.PHONY: all deps build demo test test-sanitize bench format clean
+
+all: build
+
+deps:
+	./scripts/install-deps.sh
+
+build: deps
+	cmake --preset release >/dev/null
+	cmake --build --preset release -j $(JOBS)
+
+demo: build
+	./scripts/demo.sh
+
+test: build
+	ctest --preset release
+
+test-sanitize: deps
+	cmake --preset sanitize >/dev/null
+	cmake --build --preset sanitize -j $(JOBS)
+	ctest --preset sanitize
+
+bench: build
+	./build/release/bench/vtolkit_bench --benchmark_min_time=0.2
+
+format:
+	find include src apps tests bench -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i
+
+clean:
+	rm -rf build out

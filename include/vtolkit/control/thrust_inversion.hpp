@@ -1,0 +1,57 @@
+// Inversion of the desired specific force to desired thrust k1 and desired roll k2
+// (3.19)-(3.20) / (4.4)-(4.5), with the analytic time derivatives of k2 (3.26)-(3.27) and k1 (3.36).
+//
+// Write F = a_d - g_vec = (X, Y) with X = a_dx, Y = a_dy + g. Then
+//   k1 = |F|,  k2 = atan2(-X, Y),
+//   k2'  = (X Y' - X' Y) / k1^2                                   (3.26, in the printed order)
+//   k2'' = (X Y'' - X'' Y) / k1^2 - 2 (X Y' - X' Y)(X X' + Y Y') / k1^4   (3.27)
+//   k1'  = (X X' + Y Y') / k1                                      (3.36)
+// (the X'Y' terms cancel in d/dt (X Y' - X' Y)). Singular where F = 0, i.e. a_d = g_vec
+// (section 4.2.2); `singular` is then set and the derivatives are not finite.
+#pragma once
+
+#include <cmath>
+
+#include "vtolkit/math/angle.hpp"
+#include "vtolkit/math/vec2.hpp"
+
+namespace vtolkit {
+
+template <class S>
+struct DesiredThrustAttitude {
+  S k1{0};        ///< desired thrust (control point) [m/s^2]
+  S k1_dot{0};    ///< its time derivative
+  S k2{0};        ///< desired roll, continuously unwrapped [rad]
+  S k2_dot{0};    ///< [rad/s]
+  S k2_ddot{0};   ///< [rad/s^2]
+  bool singular{false};
+};
+
+/// Smallest |F| (relative to g) treated as regular; below it the inversion reports singular.
+template <class S>
+inline constexpr S kSingularForce = S(1e-12);
+
+/// Desired thrust and roll from F = a_d - g_vec and its first two derivatives. The branch of k2
+/// is the one nearest `k2_reference` (continuous unwrapping, footnote to section 3.3.2).
+template <class S>
+DesiredThrustAttitude<S> invert_thrust_attitude(const Vec2<S>& F, const Vec2<S>& F_dot,
+                                                const Vec2<S>& F_ddot, S k2_reference,
+                                                S gravity) noexcept {
+  using std::atan2;
+  using std::sqrt;
+  DesiredThrustAttitude<S> r;
+  const S X = F.x(), Y = F.y();
+  const S k1_sq = X * X + Y * Y;
+  r.k1 = sqrt(k1_sq);                                              // (3.19)
+  r.singular = !(r.k1 > kSingularForce<S> * gravity);
+  r.k2 = unwrap_near(S(atan2(-X, Y)), k2_reference);               // (3.20)
+  const S n = X * F_dot.y() - F_dot.x() * Y;
+  const S n_dot = X * F_ddot.y() - F_ddot.x() * Y;
+  const S m = X * F_dot.x() + Y * F_dot.y();
+  r.k2_dot = n / k1_sq;                                            // (3.26)
+  r.k2_ddot = n_dot / k1_sq - S(2) * n * m / (k1_sq * k1_sq);      // (3.27)
+  r.k1_dot = m / r.k1;                                             // (3.36)
+  return r;
+}
+
+}  // namespace vtolkit

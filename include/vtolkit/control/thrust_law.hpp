@@ -1,0 +1,77 @@
+// Thrust laws of Chapter 3: the primary-thrust feedback u1 (at the control point).
+//
+// Each law is a value type with
+//   S value(F, c, s)                 u1 for desired specific force F = a_d - g_vec at roll theta
+//   S rate(F, F_dot, c, s, omega)    its time derivative u1' (needed by the backstepping
+//                                    feed-forward: the derivatives of a_d must use the thrust the
+//                                    law actually commands, see NOTES.md)
+// where c = cos theta, s = sin theta. Expressing every law through F and r(theta) avoids any
+// trigonometric call: k1 cos(zeta1) = F . r(theta) exactly, because sin k2 = -X/k1, cos k2 = Y/k1.
+#pragma once
+
+#include <cmath>
+
+#include "vtolkit/math/vec2.hpp"
+
+namespace vtolkit {
+
+/// Conventional cascade (3.23): u1 = k1 = |F|.
+template <class S>
+struct ConventionalThrustLaw {
+  S value(const Vec2<S>& F, S, S) const noexcept { return F.norm(); }  // (3.23)
+  S rate(const Vec2<S>& F, const Vec2<S>& F_dot, S, S, S) const noexcept {
+    return F.dot(F_dot) / F.norm();  // (3.36)
+  }
+};
+
+/// Modified cascade (3.55)-(3.56): u1 = k1 cos(zeta1) = F . r(theta), the thrust that minimises
+/// the interconnection term |psi| (3.53)-(3.54).
+template <class S>
+struct ModifiedThrustLaw {
+  S value(const Vec2<S>& F, S c, S s) const noexcept {
+    return F.dot(thrust_direction(c, s));  // (3.56)
+  }
+  S rate(const Vec2<S>& F, const Vec2<S>& F_dot, S c, S s, S omega) const noexcept {
+    return F_dot.dot(thrust_direction(c, s)) +
+           omega * F.dot(thrust_direction_derivative(c, s));
+  }
+};
+
+/// Weighted modified cascade (3.66)-(3.69): u1 minimises |W psi| with W = diag(wx I, wy I).
+/// With rho = wx^2/wy^2:  u1 = (Y cos theta - rho X sin theta) / (rho sin^2 theta + cos^2 theta).
+/// rho = 1 gives the modified law; rho = 0 gives vertical feedback linearisation
+/// u1 = (a_dy + g)/cos theta (3.70), singular at theta = +-pi/2.
+template <class S>
+struct WeightedThrustLaw {
+  S weight_ratio = S(1);  ///< rho = wx^2 / wy^2 >= 0 [-]
+
+  S value(const Vec2<S>& F, S c, S s) const noexcept {
+    const S rho = weight_ratio;
+    return (F.y() * c - rho * F.x() * s) / (rho * s * s + c * c);  // (3.69)
+  }
+  S rate(const Vec2<S>& F, const Vec2<S>& F_dot, S c, S s, S omega) const noexcept {
+    const S rho = weight_ratio;
+    const S num = F.y() * c - rho * F.x() * s;
+    const S num_dot = F_dot.y() * c - rho * F_dot.x() * s - omega * (F.y() * s + rho * F.x() * c);
+    const S den = rho * s * s + c * c;
+    const S den_dot = S(2) * (rho - S(1)) * s * c * omega;
+    return (num_dot * den - num * den_dot) / (den * den);
+  }
+};
+
+/// Non-negative thrust (3.62) for any law: u1 = max(0, law). The minimiser of |psi| subject to
+/// u1 >= 0 is the clamped unconstrained minimiser because |psi|^2 is convex in u1. The result is
+/// continuous but not smooth; its rate is taken piecewise (0 where the clamp is active).
+template <class S, class Law>
+struct NonNegativeThrustLaw {
+  Law law;
+  S value(const Vec2<S>& F, S c, S s) const noexcept {
+    const S u = law.value(F, c, s);
+    return u > S(0) ? u : S(0);  // (3.62)
+  }
+  S rate(const Vec2<S>& F, const Vec2<S>& F_dot, S c, S s, S omega) const noexcept {
+    return law.value(F, c, s) > S(0) ? law.rate(F, F_dot, c, s, omega) : S(0);
+  }
+};
+
+}  // namespace vtolkit

@@ -1,0 +1,32 @@
+// Angle helpers: wrapping and continuous unwrapping against a reference.
+#pragma once
+
+#include <cmath>
+
+namespace vtolkit {
+
+/// The number pi in the scalar type S.
+template <class S>
+inline constexpr S kPi = S(3.14159265358979323846264338327950288L);
+
+/// Wrap an angle to (-pi, pi].
+template <class S>
+S wrap_to_pi(S a) noexcept {
+  using std::floor;
+  const S two_pi = S(2) * kPi<S>;
+  S w = a - two_pi * floor((a + kPi<S>) / two_pi);  // in [-pi, pi)
+  if (w <= -kPi<S>) w += two_pi;
+  return w;
+}
+
+/// The representative of `principal` + 2*pi*k that lies nearest to `reference`.
+/// This is the continuous unwrapping of the footnote to section 3.3.2: the desired roll
+/// k2 is not restricted to (-pi, pi], so the vehicle may complete a 2*pi roll. Within the
+/// closed loop the reference is integrated controller memory (see CascadeController), which
+/// makes the branch a function of state rather than of the integrator's step history.
+template <class S>
+S unwrap_near(S principal, S reference) noexcept {
+  return reference + wrap_to_pi(principal - reference);
+}
+
+}  // namespace vtolkit

@@ -1,0 +1,281 @@
+// Integration of a closed loop with Boost.Odeint.
+//
+//   dopri5  adaptive Dormand-Prince 5(4) with rtol/atol and dense output at the sample times
+//   rk4     classical fixed-step Runge-Kutta, steps of at most `fixed_step` that land on samples
+//
+// Modes: continuous (the controller is part of the right-hand side) or sampled-data
+// (`control_rate` > 0: the controller is evaluated at t_k = k / rate, its inputs held until
+// t_{k+1}, its memory advanced by the SampledController rules), as flight software runs it.
+//
+// The run ends early with a status: `diverged` (non-finite state or |x| beyond the divergence
+// threshold), `singular` (the controller's inversion is singular at an accepted state) or
+// `max_steps`. Rejected trial points never decide a status.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+
+#include <boost/numeric/odeint.hpp>
+
+namespace vtolkit {
+
+enum class Integrator { dopri5, rk4 };
+enum class RunStatus { ok, diverged, singular, max_steps };
+
+inline const char* to_string(RunStatus s) noexcept {
+  switch (s) {
+    case RunStatus::ok: return "ok";
+    case RunStatus::diverged: return "diverged";
+    case RunStatus::singular: return "singular";
+    case RunStatus::max_steps: return "max_steps";
+  }
+  return "?";
+}
+inline const char* to_string(Integrator i) noexcept { return i == Integrator::dopri5 ? "dopri5" : "rk4"; }
+
+struct SimulationOptions {
+  double duration = 10.0;        ///< [s]
+  double sample_period = 0.01;   ///< output period [s]
+  Integrator integrator = Integrator::dopri5;
+  double rtol = 1e-9;
+  double atol = 1e-9;
+  double initial_step = 1e-3;    ///< first trial step of dopri5 [s]
+  double max_step = 0.0;         ///< dopri5 step bound [s]; 0 = unbounded
+  double fixed_step = 1e-3;      ///< rk4 step [s]
+  double control_rate = 0.0;     ///< [Hz]; 0 = continuous control
+  std::size_t max_steps = 10'000'000;
+  double divergence_threshold = 1e8;  ///< |state| beyond this is divergence
+};
+
+struct SimulationReport {
+  RunStatus status = RunStatus::ok;
+  double t_end = 0.0;            ///< time reached (the failure time for a failed run)
+  std::size_t steps = 0;         ///< accepted steps
+  std::size_t rhs_evaluations = 0;
+  std::string message;
+};
+
+namespace detail {
+
+template <class State>
+bool state_ok(const State& x, double threshold) noexcept {
+  for (double v : x)
+    if (!std::isfinite(v) || std::abs(v) > threshold) return false;
+  return true;
+}
+
+/// Samples t_k = k * period (k integer, no accumulation), with the duration as the last sample.
+struct SampleClock {
+  double period, duration;
+  std::size_t k = 0;
+  std::size_t count() const noexcept {
+    const double n = std::floor(duration / period + 1e-9);
+    const std::size_t m = static_cast<std::size_t>(n) + 1;
+    return (static_cast<double>(m - 1) * period < duration * (1 - 1e-12)) ? m + 1 : m;
+  }
+  double time(std::size_t i) const noexcept { return std::min(static_cast<double>(i) * period, duration); }
+};
+
+template <class Loop>
+struct CountingSystem {
+  const Loop* loop;
+  std::size_t* count;
+  void operator()(const typename Loop::State& x, typename Loop::State& dx, double t) const {
+    ++*count;
+    (*loop)(x, dx, t);
+  }
+};
+
+template <class Loop>
+struct HeldSystem {
+  const Loop* loop;
+  std::size_t* count;
+  double u1, u2;
+  void operator()(const typename Loop::State& x, typename Loop::State& dx, double) const {
+    ++*count;
+    loop->held_derivative(x, dx, {u1, u2});
+  }
+};
+
+/// Integrate `sys` from (x, t0) to t1, calling on_sample(t, x) at every sample time in (t0, t1]
+/// (and on_step(t, x) at each accepted step). Returns false on failure, with report filled.
+template <class State, class System, class OnSample, class OnStep, class Check>
+bool integrate_segment(System sys, State& x, double t0, double t1, const SimulationOptions& o,
+                       SampleClock& clock, OnSample& on_sample, OnStep& on_step, Check& check,
+                       SimulationReport& rep) {
+  namespace odeint = boost::numeric::odeint;
+  const std::size_t n_samples = clock.count();
+  auto emit_until = [&](double t_hi, auto&& state_at) {
+    while (clock.k < n_samples && clock.time(clock.k) <= t_hi * (1 + 1e-14) + 1e-14) {
+      const double ts = clock.time(clock.k);
+      on_sample(ts, state_at(ts));
+      ++clock.k;
+    }
+  };
+  if (o.integrator == Integrator::dopri5) {
+    auto stepper = odeint::make_dense_output(o.atol, o.rtol, o.max_step > 0 ? o.max_step : 0.0,
+                                             odeint::runge_kutta_dopri5<State>());
+    const double span = t1 - t0;
+    stepper.initialize(x, t0, std::min(o.initial_step, span));
+    State xs;
+    while (stepper.current_time() < t1 * (1 - 1e-15) - 1e-300) {
+      if (rep.steps >= o.max_steps) {
+        rep.status = RunStatus::max_steps;
+        rep.t_end = stepper.current_time();
+        x = stepper.current_state();
+        return false;
+      }
+      try {
+        stepper.do_step(sys);
+      } catch (const odeint::step_adjustment_error& e) {
+        rep.status = RunStatus::max_steps;
+        rep.t_end = stepper.current_time();
+        rep.message = e.what();
+        x = stepper.current_state();
+        return false;
+      }
+      ++rep.steps;
+      const double tc = stepper.current_time();
+      const State& xc = stepper.current_state();
+      if (!check(tc, xc, rep)) {
+        x = xc;
+        return false;
+      }
+      emit_until(std::min(tc, t1), [&](double ts) -> const State& {
+        stepper.calc_state(ts, xs);
+        return xs;
+      });
+      if (tc <= t1) on_step(tc, xc);
+    }
+    stepper.calc_state(t1, x);
+    return true;
+  }
+  // fixed step RK4: equal sub-steps of at most fixed_step between consecutive samples / t1
+  odeint::runge_kutta4<State> rk4;
+  double t = t0;
+  while (t < t1 * (1 - 1e-15) - 1e-300) {
+    double target = t1;
+    if (clock.k < n_samples) target = std::min(target, clock.time(clock.k));
+    if (target <= t) target = t1;
+    const double span = target - t;
+    const auto n = static_cast<std::size_t>(std::ceil(span / o.fixed_step - 1e-9));
+    const double h = span / static_cast<double>(std::max<std::size_t>(n, 1));
+    for (std::size_t i = 0; i < std::max<std::size_t>(n, 1); ++i) {
+      if (rep.steps >= o.max_steps) {
+        rep.status = RunStatus::max_steps;
+        rep.t_end = t;
+        return false;
+      }
+      rk4.do_step(sys, x, t, h);
+      t = (i + 1 == std::max<std::size_t>(n, 1)) ? target : t + h;
+      ++rep.steps;
+      if (!check(t, x, rep)) return false;
+      on_step(t, x);
+    }
+    emit_until(t, [&](double) -> const State& { return x; });
+  }
+  return true;
+}
+
+}  // namespace detail
+
+/// Simulate `loop` from augmented state x0 over [0, duration].
+///   on_sample(t, x, out)  at every sample time, with the controller output in force at t
+///   on_step(t, x, out)    at every accepted step (peaks between samples)
+/// Returns the report; x0 holds the final (or failure) state.
+template <class Loop, class OnSample, class OnStep>
+SimulationReport simulate(const Loop& loop, typename Loop::State& x, const SimulationOptions& o,
+                          OnSample&& on_sample, OnStep&& on_step) {
+  using State = typename Loop::State;
+  using Output = typename Loop::Output;
+  SimulationReport rep;
+  detail::SampleClock clock{o.sample_period, o.duration};
+
+  if (!detail::state_ok(x, o.divergence_threshold)) {
+    rep.status = RunStatus::diverged;
+    rep.message = "initial state not finite or beyond the divergence threshold";
+    return rep;
+  }
+
+  if (o.control_rate <= 0.0) {
+    // continuous control: the controller is evaluated inside the right-hand side
+    auto check = [&](double t, const State& xc, SimulationReport& r) {
+      if (!detail::state_ok(xc, o.divergence_threshold)) {
+        r.status = RunStatus::diverged;
+        r.t_end = t;
+        return false;
+      }
+      const Output out = loop.control(xc);
+      if (out.singular) {
+        r.status = RunStatus::singular;
+        r.t_end = t;
+        return false;
+      }
+      if (!std::isfinite(out.u1) || !std::isfinite(out.u2)) {
+        r.status = RunStatus::diverged;
+        r.t_end = t;
+        return false;
+      }
+      return true;
+    };
+    auto sample = [&](double t, const State& xs) { on_sample(t, xs, loop.control(xs)); };
+    auto step = [&](double t, const State& xs) { on_step(t, xs, loop.control(xs)); };
+    {
+      const Output out0 = loop.control(x);
+      if (out0.singular || !std::isfinite(out0.u1) || !std::isfinite(out0.u2)) {
+        rep.status = out0.singular ? RunStatus::singular : RunStatus::diverged;
+        return rep;
+      }
+    }
+    sample(0.0, x);
+    clock.k = 1;
+    detail::CountingSystem<Loop> sys{&loop, &rep.rhs_evaluations};
+    if (detail::integrate_segment(sys, x, 0.0, o.duration, o, clock, sample, step, check, rep))
+      rep.t_end = o.duration;
+    return rep;
+  }
+
+  // sampled-data control: zero-order hold between controller updates
+  const double dt_c = 1.0 / o.control_rate;
+  std::size_t k = 0;
+  Output held{};
+  auto check = [&](double t, const State& xc, SimulationReport& r) {
+    if (!detail::state_ok(xc, o.divergence_threshold)) {
+      r.status = RunStatus::diverged;
+      r.t_end = t;
+      return false;
+    }
+    return true;
+  };
+  auto sample = [&](double t, const State& xs) { on_sample(t, xs, held); };
+  auto step = [&](double t, const State& xs) { on_step(t, xs, held); };
+  bool first = true;
+  while (true) {
+    const double tk = std::min(static_cast<double>(k) * dt_c, o.duration);
+    held = loop.control(x);
+    if (held.singular || !std::isfinite(held.u1) || !std::isfinite(held.u2)) {
+      rep.status = held.singular ? RunStatus::singular : RunStatus::diverged;
+      rep.t_end = tk;
+      return rep;
+    }
+    if (first) {
+      sample(0.0, x);
+      clock.k = 1;
+      first = false;
+    }
+    if (tk >= o.duration) break;
+    // advance the controller memory by one sample (SampledController rules)
+    const auto mem = Loop::memory(x).advanced(held.memory_rate, dt_c, held.diag.k2);
+    mem.write(x.begin() + Loop::memory_offset);
+    const double tk1 = std::min(static_cast<double>(k + 1) * dt_c, o.duration);
+    detail::HeldSystem<Loop> sys{&loop, &rep.rhs_evaluations, held.u1, held.u2};
+    if (!detail::integrate_segment(sys, x, tk, tk1, o, clock, sample, step, check, rep)) return rep;
+    ++k;
+  }
+  rep.t_end = o.duration;
+  return rep;
+}
+
+}  // namespace vtolkit

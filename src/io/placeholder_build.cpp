@@ -1,0 +1,1 @@
+// (compiled part placeholder; replaced by the real sources)
