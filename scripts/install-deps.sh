@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libboost-dev libyaml-cpp-dev libcli11-dev
+  libeigen3-dev libboost-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   librandom123-dev libtbb-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-yaml

@@ -1,1 +1,137 @@
-int main() { return 0; }
+// vtolkit command-line tool.
+//   vtolkit run SCENARIO.yaml [--set key.path=value]... [-o out.csv] [--summary out.json]
+//   vtolkit list
+// Exit status: 0 success; 2 bad input (file:line:col: key: message on stderr, nothing written);
+// 3 the simulation ended early (diverged, singular or max_steps: outputs hold the run up to then).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "io/atomic_file.hpp"
+#include "io/run_output.hpp"
+#include "registry/parameters.hpp"
+#include "registry/registry.hpp"
+
+namespace {
+
+using namespace vtolkit;
+using namespace vtolkit::app;
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitRunFailed = 3;
+
+std::string fmt(double v, int prec = 4) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", prec, v);
+  return b;
+}
+
+void print_summary(const Scenario& s, const RunResult& r, std::ostream& out) {
+  const auto& m = r.metrics;
+  out << (s.name.empty() ? s.source : s.name) << ": status " << to_string(r.report.status)
+      << " at t = " << fmt(r.report.t_end) << " s (" << r.report.steps << " steps, "
+      << r.report.rhs_evaluations << " rhs evaluations)\n";
+  out << "  int|mu|dt " << fmt(m.cost_mu) << "   int(|u1|-g)dt " << fmt(m.cost_u1)
+      << "   int|u2|dt " << fmt(m.cost_u2) << "   total " << fmt(m.cost_total) << "\n";
+  out << "  peak |mu| " << fmt(m.peak_mu) << "   u1(0) " << fmt(m.initial_u1) << "   u1 in ["
+      << fmt(m.min_u1) << ", " << fmt(m.peak_u1) << "]   max|u2| " << fmt(m.peak_abs_u2)
+      << "   settle(|mu|<" << fmt(m.settle_tolerance) << ") "
+      << (m.settle_time ? fmt(*m.settle_time) + " s" : std::string("not settled"))
+      << "   roll turns " << fmt(m.turns, 3) << "\n";
+}
+
+int cmd_run(const std::string& file, const std::vector<std::string>& sets, const std::string& csv,
+            const std::string& summary, bool quiet) {
+  std::vector<Override> overrides;
+  for (const auto& a : sets) overrides.push_back(parse_override(a));
+  const Scenario s = load_scenario_file(file, overrides);
+  const RunResult r = run_scenario(s, !csv.empty());
+  if (!csv.empty()) write_file_atomically(csv, [&](std::ostream& o) { write_csv(o, r.series); });
+  if (!summary.empty())
+    write_file_atomically(summary, [&](std::ostream& o) { o << summary_json(s, r); });
+  if (!quiet) print_summary(s, r, std::cout);
+  if (r.report.status != RunStatus::ok) {
+    std::cerr << file << ": simulation " << to_string(r.report.status) << " at t = "
+              << fmt(r.report.t_end, 8) << " s"
+              << (r.report.message.empty() ? "" : " (" + r.report.message + ")") << "\n";
+    return kExitRunFailed;
+  }
+  return 0;
+}
+
+int cmd_list() {
+  std::string section;
+  for (const auto& c : component_specs()) {
+    if (c.section == "scenario") {
+      std::cout << "Scenario files are YAML with the sections below (vtolkit run FILE).\n";
+      continue;
+    }
+    std::cout << "\n" << c.section << (c.name.empty() ? "" : ": type " + c.name) << "\n  "
+              << c.summary << "\n";
+    if (!c.thesis.empty()) std::cout << "  thesis: " << c.thesis << "\n";
+    for (const auto& p : c.params) {
+      std::string def = p.required ? "(required)" : "default " + p.default_text;
+      std::cout << "    " << p.key;
+      for (std::size_t i = p.key.size(); i < 22; ++i) std::cout << ' ';
+      std::cout << def;
+      for (std::size_t i = def.size(); i < 30; ++i) std::cout << ' ';
+      std::cout << (p.units.empty() ? "" : "[" + p.units + "] ") << p.meaning;
+      if (p.kind == ParamKind::choice) {
+        std::cout << " {";
+        for (std::size_t i = 0; i < p.choices.size(); ++i)
+          std::cout << (i ? " | " : "") << p.choices[i];
+        std::cout << "}";
+      }
+      std::cout << "\n";
+    }
+  }
+  std::cout << "\nCSV columns of a PVTOL run:\n  ";
+  const auto& cols = pvtol_columns();
+  for (std::size_t i = 0; i < cols.size(); ++i) std::cout << (i ? "," : "") << cols[i];
+  std::cout << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vtolkit: Lyapunov-based cascade control of VTOL aircraft (Wood, 2007)"};
+  app.require_subcommand(1);
+
+  std::string file, csv, summary;
+  std::vector<std::string> sets;
+  bool quiet = false;
+  auto* run = app.add_subcommand("run", "simulate one scenario");
+  run->add_option("scenario", file, "scenario YAML file")->required();
+  run->add_option("--set", sets, "override a scenario value, key.path=value (repeatable)");
+  run->add_option("-o,--output", csv, "write the sampled time histories as CSV");
+  run->add_option("--summary", summary, "write the run summary as JSON");
+  run->add_flag("-q,--quiet", quiet, "do not print the summary");
+  auto* list = app.add_subcommand("list", "models, controllers, parts and every parameter");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+
+  try {
+    if (run->parsed()) return cmd_run(file, sets, csv, summary, quiet);
+    if (list->parsed()) return cmd_list();
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "vtolkit: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return 0;
+}

@@ -28,8 +28,9 @@ struct DesiredThrustAttitude {
 };
 
 /// Smallest |F| (relative to g) treated as regular; below it the inversion reports singular.
+/// (`const`, not `constexpr`: S may be a non-literal class type such as Eigen::AutoDiffScalar.)
 template <class S>
-inline constexpr S kSingularForce = S(1e-12);
+inline const S kSingularForce = S(1e-12);
 
 /// Desired thrust and roll from F = a_d - g_vec and its first two derivatives. The branch of k2
 /// is the one nearest `k2_reference` (continuous unwrapping, footnote to section 3.3.2).

@@ -5,9 +5,10 @@
 
 namespace vtolkit {
 
-/// The number pi in the scalar type S.
+/// The number pi in the scalar type S. `const`, not `constexpr`: S may be a non-literal class type
+/// such as Eigen::AutoDiffScalar.
 template <class S>
-inline constexpr S kPi = S(3.14159265358979323846264338327950288L);
+inline const S kPi = S(3.14159265358979323846264338327950288L);
 
 /// Wrap an angle to (-pi, pi].
 template <class S>
@@ -26,7 +27,7 @@ S wrap_to_pi(S a) noexcept {
 /// makes the branch a function of state rather than of the integrator's step history.
 template <class S>
 S unwrap_near(S principal, S reference) noexcept {
-  return reference + wrap_to_pi(principal - reference);
+  return reference + wrap_to_pi(S(principal - reference));  // S(): no expression-template S
 }
 
 }  // namespace vtolkit

@@ -1,1 +1,0 @@
-// (compiled part placeholder; replaced by the real sources)

@@ -1,0 +1,174 @@
+#include "registry/parameters.hpp"
+
+namespace vtolkit::app {
+namespace {
+
+ParamSpec num(std::string key, std::string def, std::string units, std::string meaning,
+              double min = -1e300, bool min_exclusive = false, double max = 1e300) {
+  ParamSpec p;
+  p.key = std::move(key);
+  p.kind = ParamKind::number;
+  p.default_text = std::move(def);
+  p.units = std::move(units);
+  p.meaning = std::move(meaning);
+  p.min = min;
+  p.min_exclusive = min_exclusive;
+  p.max = max;
+  p.required = p.default_text.empty();
+  return p;
+}
+ParamSpec positive(std::string key, std::string def, std::string units, std::string meaning) {
+  return num(std::move(key), std::move(def), std::move(units), std::move(meaning), 0.0, true);
+}
+ParamSpec nonnegative(std::string key, std::string def, std::string units, std::string meaning) {
+  return num(std::move(key), std::move(def), std::move(units), std::move(meaning), 0.0, false);
+}
+ParamSpec choice(std::string key, std::string def, std::vector<std::string> choices,
+                 std::string meaning) {
+  ParamSpec p;
+  p.key = std::move(key);
+  p.kind = ParamKind::choice;
+  p.default_text = std::move(def);
+  p.choices = std::move(choices);
+  p.meaning = std::move(meaning);
+  p.required = p.default_text.empty();
+  return p;
+}
+ParamSpec text(std::string key, std::string meaning) {
+  ParamSpec p;
+  p.key = std::move(key);
+  p.kind = ParamKind::text;
+  p.default_text = "\"\"";
+  p.meaning = std::move(meaning);
+  return p;
+}
+
+std::vector<ComponentSpec> build() {
+  std::vector<ComponentSpec> v;
+  v.push_back({"scenario", "", "Top-level keys of a scenario file.", "",
+               {text("name", "short name of the scenario"),
+                text("description", "what the scenario shows"),
+                [] {
+                  ParamSpec p;
+                  p.key = "model";
+                  p.kind = ParamKind::text;
+                  p.meaning = "the plant (section)";
+                  p.required = true;
+                  return p;
+                }(),
+                [] {
+                  ParamSpec p;
+                  p.key = "controller";
+                  p.kind = ParamKind::text;
+                  p.meaning = "the controller (section)";
+                  p.required = true;
+                  return p;
+                }(),
+                [] {
+                  ParamSpec p;
+                  p.key = "initial_state";
+                  p.kind = ParamKind::text;
+                  p.meaning = "the initial state (section)";
+                  p.required = true;
+                  return p;
+                }(),
+                [] {
+                  ParamSpec p;
+                  p.key = "simulation";
+                  p.kind = ParamKind::text;
+                  p.meaning = "integration and output (section)";
+                  p.required = true;
+                  return p;
+                }()}});
+  v.push_back({"model", "pvtol",
+               "Planar VTOL rigid body in CG coordinates with input coupling eps. State: x, y [m], "
+               "vx, vy [m/s], theta [rad], omega [rad/s]; inputs u1 [m/s^2] (thrust per unit "
+               "mass), u2 [rad/s^2].",
+               "(2.24); control point (2.25)-(2.26), corrected signs",
+               {positive("gravity", "1.0", "m/s^2", "gravitational acceleration g (1 = normalised)"),
+                nonnegative("epsilon", "0.0", "m",
+                            "input coupling eps: lateral force per unit roll control")}});
+  v.push_back(
+      {"controller", "cascade",
+       "Cascade: virtual control -> inversion (k1, k2) -> thrust law -> roll backstepping.",
+       "Ch. 3 (3.17)-(3.37), (3.56), (3.62), (3.69)-(3.70); Ch. 4 (4.2)",
+       {choice("thrust_law", "modified-nonnegative",
+               {"conventional", "modified", "modified-nonnegative", "weighted",
+                "weighted-nonnegative"},
+               "u1 law: k1 (3.23) | k1 cos zeta1 (3.56) | max(0, k1 cos zeta1) (3.62) | "
+               "min |W psi| (3.69) | its non-negative clamp"),
+        nonnegative("weight_ratio", "1.0", "-",
+                    "wx^2/wy^2 of the weighted law (3.66); 0 = vertical linearisation (3.70)"),
+        choice("virtual_control", "plain", {"plain"},
+               "a_d: -C1 lambda - C2 sigma (4.2); Chapter 4 adds its cures"),
+        positive("gains.c11", "1.0", "1/s^2", "horizontal position gain (3.17)"),
+        positive("gains.c12", "2.0", "1/s", "horizontal velocity gain (3.17)"),
+        positive("gains.c21", "1.0", "1/s^2", "vertical position gain (3.17)"),
+        positive("gains.c22", "2.0", "1/s", "vertical velocity gain (3.17)"),
+        positive("gains.d1", "1.0", "1/s^2", "roll-error stiffness (3.25)"),
+        positive("gains.d2", "2.0", "1/s", "roll-error damping (3.25)"),
+        nonnegative("epsilon", "model.epsilon", "m",
+                    "coupling assumed by the controller (model mismatch studies)"),
+        positive("gravity", "model.gravity", "m/s^2", "g assumed by the controller")}});
+  v.push_back({"initial_state", "",
+               "Initial state, in control-point coordinates (lambda_*, sigma_*) or CG coordinates "
+               "(x, vx, y, vy), not both; theta and omega are shared. Unset entries are 0.",
+               "(2.24)-(2.25)",
+               {num("lambda_x", "0", "m", "control-point horizontal position"),
+                num("sigma_x", "0", "m/s", "control-point horizontal velocity"),
+                num("lambda_y", "0", "m", "control-point vertical position"),
+                num("sigma_y", "0", "m/s", "control-point vertical velocity"),
+                num("x", "0", "m", "CG horizontal position"),
+                num("vx", "0", "m/s", "CG horizontal velocity"),
+                num("y", "0", "m", "CG vertical position"),
+                num("vy", "0", "m/s", "CG vertical velocity"),
+                num("theta", "0", "rad", "roll angle (0 = upright)"),
+                num("omega", "0", "rad/s", "roll rate")}});
+  {
+    ComponentSpec s{"simulation", "", "Integration and output.", "", {}};
+    s.params = {
+        positive("duration", "", "s", "simulated time (required)"),
+        positive("sample_period", "0.01", "s", "output period of the CSV"),
+        choice("integrator", "dopri5", {"dopri5", "rk4"},
+               "adaptive Dormand-Prince 5(4) with dense output | fixed-step RK4"),
+        positive("rtol", "1.0e-9", "-", "dopri5 relative tolerance"),
+        positive("atol", "1.0e-9", "-", "dopri5 absolute tolerance"),
+        positive("initial_step", "1.0e-3", "s", "dopri5 first trial step"),
+        nonnegative("max_step", "0", "s", "dopri5 largest step (0 = unbounded)"),
+        positive("fixed_step", "1.0e-3", "s", "rk4 step"),
+        nonnegative("control_rate", "0", "Hz",
+                    "sampled-data control: controller rate with inputs held (0 = continuous)"),
+        [] {
+          ParamSpec p = positive("max_steps", "10000000", "-", "accepted steps before max_steps");
+          p.kind = ParamKind::integer;
+          return p;
+        }(),
+        positive("divergence_threshold", "1.0e8", "-",
+                 "|state| beyond this ends the run as diverged"),
+        positive("settle_tolerance", "0.05", "-", "|mu| band for the settling time")};
+    v.push_back(std::move(s));
+  }
+  return v;
+}
+
+}  // namespace
+
+const std::vector<ComponentSpec>& component_specs() {
+  static const std::vector<ComponentSpec> specs = build();
+  return specs;
+}
+
+const ComponentSpec* find_component(const std::string& section, const std::string& name) {
+  for (const auto& c : component_specs())
+    if (c.section == section && c.name == name) return &c;
+  return nullptr;
+}
+
+std::vector<std::string> component_names(const std::string& section) {
+  std::vector<std::string> out;
+  for (const auto& c : component_specs())
+    if (c.section == section && !c.name.empty()) out.push_back(c.name);
+  return out;
+}
+
+}  // namespace vtolkit::app

@@ -1,0 +1,47 @@
+// The one table of scenario sections, components and their parameters. The scenario parser
+// validates against it and `vtolkit list` prints it, so documentation and validation agree.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace vtolkit::app {
+
+enum class ParamKind { number, integer, text, choice, boolean };
+
+struct ParamSpec {
+  std::string key;          ///< dotted key inside its section, e.g. "gains.c11"
+  ParamKind kind = ParamKind::number;
+  std::string default_text; ///< as printed by `vtolkit list`; empty = required
+  std::string units;
+  std::string meaning;
+  std::vector<std::string> choices;  ///< for ParamKind::choice
+  double min = -1e300;      ///< numeric range
+  double max = 1e300;
+  bool min_exclusive = false;
+  bool required = false;
+};
+
+struct ComponentSpec {
+  std::string section;      ///< "model", "controller", "initial_state", "simulation", "scenario"
+  std::string name;         ///< value of `type` selecting it ("" for sections without a type)
+  std::string summary;
+  std::string thesis;       ///< where in the thesis it comes from
+  std::vector<ParamSpec> params;
+  const ParamSpec* find(const std::string& key) const {
+    for (const auto& p : params)
+      if (p.key == key) return &p;
+    return nullptr;
+  }
+};
+
+/// Every component known to the registry, in the order `vtolkit list` prints them.
+const std::vector<ComponentSpec>& component_specs();
+
+/// The component of `section` named `name` (nullptr if none).
+const ComponentSpec* find_component(const std::string& section, const std::string& name);
+
+/// Names of the components of a section (for "expected one of" messages).
+std::vector<std::string> component_names(const std::string& section);
+
+}  // namespace vtolkit::app

@@ -1,0 +1,97 @@
+#include "registry/registry.hpp"
+
+#include <stdexcept>
+
+#include "vtolkit/sim/pvtol_closed_loop.hpp"
+
+namespace vtolkit::app {
+
+Pvtol<double> make_pvtol(const ModelConfig& m) {
+  Pvtol<double> p;
+  p.params.gravity = m.gravity;
+  p.params.epsilon = m.epsilon;
+  return p;
+}
+
+AnyThrustLaw<double> make_thrust_law(const ControllerConfig& c) {
+  AnyThrustLaw<double> t;
+  WeightedThrustLaw<double> w;
+  w.weight_ratio = c.weight_ratio;
+  if (c.thrust_law == "conventional") t.law = ConventionalThrustLaw<double>{};
+  else if (c.thrust_law == "modified") t.law = ModifiedThrustLaw<double>{};
+  else if (c.thrust_law == "modified-nonnegative")
+    t.law = NonNegativeThrustLaw<double, ModifiedThrustLaw<double>>{};
+  else if (c.thrust_law == "weighted") t.law = w;
+  else if (c.thrust_law == "weighted-nonnegative")
+    t.law = NonNegativeThrustLaw<double, WeightedThrustLaw<double>>{w};
+  else throw std::invalid_argument("unknown thrust law " + c.thrust_law);
+  return t;
+}
+
+PvtolCascade make_pvtol_cascade(const ControllerConfig& c, const ModelConfig& m) {
+  PvtolCascade k;
+  k.virtual_control.gains = {c.c11, c.c12, c.c21, c.c22};
+  k.thrust_law = make_thrust_law(c);
+  k.attitude.gains = {c.d1, c.d2};
+  k.gravity = c.gravity.value_or(m.gravity);
+  k.epsilon = c.epsilon.value_or(m.epsilon);
+  return k;
+}
+
+PvtolState<double> initial_cg_state(const Scenario& s) {
+  const auto& v = s.initial_state.values;
+  if (s.initial_state.coordinates == Coordinates::centre_of_gravity)
+    return {v[0], v[1], v[2], v[3], v[4], v[5]};
+  ControlPointState<double> p{v[0], v[1], v[2], v[3], v[4], v[5]};
+  return to_centre_of_gravity(p, s.model.epsilon);
+}
+
+std::size_t TimeSeries::column(const std::string& name) const {
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (columns[i] == name) return i;
+  throw std::out_of_range("no column " + name);
+}
+
+const std::vector<std::string>& pvtol_columns() {
+  static const std::vector<std::string> cols = {
+      "t",      "lambda_x", "sigma_x", "lambda_y", "sigma_y", "theta",   "omega",    "x",
+      "vx",     "y",        "vy",      "u1",       "u2",      "u1_bar",  "k1",       "k2",
+      "k2_dot", "k2_ddot",  "zeta1",   "zeta2",    "psi_norm", "ad_x",   "ad_y",     "mu_norm"};
+  return cols;
+}
+
+RunResult run_scenario(const Scenario& s, bool record_series) {
+  if (s.model.type != "pvtol" || s.controller.type != "cascade")
+    throw std::invalid_argument("no runner for model " + s.model.type + " with controller " +
+                                s.controller.type);
+  using Loop = PvtolClosedLoop<PvtolCascade>;
+  Loop loop{make_pvtol(s.model), make_pvtol_cascade(s.controller, s.model)};
+  Loop::State x = loop.initial_state(initial_cg_state(s));
+
+  RunResult r;
+  if (record_series) r.series.columns = pvtol_columns();
+  MetricsAccumulator acc(s.simulation.settle_tolerance);
+  auto& data = r.series.data;
+  auto on_sample = [&](double t, const Loop::State& xs, const Loop::Output& out) {
+    const PvtolState<double> cg = Loop::plant_state(xs);
+    const ControlPointState<double> p = loop.control_point(xs);
+    const double mu = Loop::mu_norm(p);
+    acc.sample(t, mu, out.u1, out.u2, out.diag.psi_norm, p.theta);
+    if (!record_series) return;
+    const auto& d = out.diag;
+    const double row[] = {t,      p.lambda_x, p.sigma_x, p.lambda_y, p.sigma_y,  p.theta,
+                          p.omega, cg.x,      cg.vx,     cg.y,       cg.vy,      out.u1,
+                          out.u2, d.u1_bar,   d.k1,      d.k2,       d.k2_dot,   d.k2_ddot,
+                          d.zeta1, d.zeta2,   d.psi_norm, d.a_d.x(), d.a_d.y(),  mu};
+    data.insert(data.end(), std::begin(row), std::end(row));
+  };
+  auto on_step = [&](double, const Loop::State& xs, const Loop::Output& out) {
+    acc.point(Loop::mu_norm(loop.control_point(xs)), out.u1, out.u2, out.diag.psi_norm);
+  };
+  r.report = simulate(loop, x, s.simulation.options, on_sample, on_step);
+  const int c = Loop::cost_offset;
+  r.metrics = acc.finish(x[c], x[c + 1], x[c + 2], r.report.status == RunStatus::ok);
+  return r;
+}
+
+}  // namespace vtolkit::app

@@ -1,0 +1,354 @@
+#include "scenario/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "registry/parameters.hpp"
+
+namespace vtolkit::app {
+namespace {
+
+constexpr const char* kOverrideSource = "<command line --set>";
+
+/// A flattened scalar entry: dotted key, node, and whether it came from --set.
+struct Entry {
+  std::string key;
+  YAML::Node node;
+};
+
+class Parser {
+ public:
+  Parser(std::string source, std::set<std::string> overridden)
+      : source_(std::move(source)), overridden_(std::move(overridden)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
+                         const std::string& message) const {
+    if (is_overridden(key)) throw ConfigError(kOverrideSource, 1, 1, key, message);
+    int line = 1, col = 1;
+    if (node.IsDefined()) {
+      const YAML::Mark m = node.Mark();
+      if (m.line >= 0) {
+        line = m.line + 1;
+        col = m.column + 1;
+      }
+    }
+    throw ConfigError(source_, line, col, key, message);
+  }
+
+  bool is_overridden(const std::string& key) const {
+    for (const auto& o : overridden_)
+      if (key == o || key.rfind(o + ".", 0) == 0) return true;
+    return false;
+  }
+
+  /// Flatten a mapping into dotted scalar keys (nested mappings become "a.b").
+  void flatten(const YAML::Node& map, const std::string& prefix, const std::string& section_key,
+               std::vector<Entry>& out) const {
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string k = it->first.as<std::string>();
+      const std::string dotted = prefix.empty() ? k : prefix + "." + k;
+      const std::string full = section_key.empty() ? dotted : section_key + "." + dotted;
+      if (it->second.IsMap()) {
+        flatten(it->second, dotted, section_key, out);
+      } else if (it->second.IsScalar() || it->second.IsNull()) {
+        out.push_back({dotted, it->second});
+        key_nodes_[full] = it->first;
+      } else {
+        fail(it->second, full, "expected a scalar value, got a sequence");
+      }
+      key_nodes_[full] = it->first;
+    }
+  }
+
+  static std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+    return s;
+  }
+
+  /// Validate the entries of a section against a component; returns key -> node.
+  std::map<std::string, YAML::Node> validate(const YAML::Node& section, const std::string& name,
+                                             const ComponentSpec& spec,
+                                             const std::set<std::string>& ignore = {}) const {
+    std::vector<Entry> entries;
+    flatten(section, "", name, entries);
+    std::map<std::string, YAML::Node> values;
+    std::vector<std::string> allowed;
+    for (const auto& p : spec.params) allowed.push_back(p.key);
+    for (const auto& e : entries) {
+      const std::string full = name + "." + e.key;
+      if (ignore.count(e.key)) continue;
+      const ParamSpec* p = spec.find(e.key);
+      if (!p) {
+        const YAML::Node at = key_nodes_.count(full) ? key_nodes_.at(full) : e.node;
+        fail(at, full,
+             "unknown key" + std::string(spec.name.empty() ? "" : " for " + spec.section + " type '" + spec.name + "'") +
+                 "; expected one of: " + join(allowed));
+      }
+      check_value(e.node, full, *p);
+      values[e.key] = e.node;
+    }
+    for (const auto& p : spec.params)
+      if (p.required && !values.count(p.key))
+        fail(section, name + "." + p.key, "missing required field (" + p.meaning + ")");
+    return values;
+  }
+
+  void check_value(const YAML::Node& node, const std::string& key, const ParamSpec& p) const {
+    if (node.IsNull()) fail(node, key, "missing value; expected " + expected(p));
+    const std::string raw = node.Scalar();
+    switch (p.kind) {
+      case ParamKind::number:
+      case ParamKind::integer: {
+        double v = 0;
+        if (!YAML::convert<double>::decode(node, v))
+          fail(node, key, "expected " + expected(p) + ", got \"" + raw + "\"");
+        if (!std::isfinite(v)) fail(node, key, "expected a finite number, got " + raw);
+        if (p.kind == ParamKind::integer && std::floor(v) != v)
+          fail(node, key, "expected an integer, got " + raw);
+        const bool below = p.min_exclusive ? !(v > p.min) : !(v >= p.min);
+        if (below || v > p.max) fail(node, key, "expected " + expected(p) + ", got " + raw);
+        break;
+      }
+      case ParamKind::choice: {
+        bool ok = false;
+        for (const auto& c : p.choices) ok = ok || c == raw;
+        if (!ok) fail(node, key, "unknown value \"" + raw + "\"; expected one of: " + join(p.choices));
+        break;
+      }
+      case ParamKind::boolean: {
+        bool b = false;
+        if (!YAML::convert<bool>::decode(node, b)) fail(node, key, "expected true or false, got " + raw);
+        break;
+      }
+      case ParamKind::text:
+        break;
+    }
+  }
+
+  static std::string expected(const ParamSpec& p) {
+    switch (p.kind) {
+      case ParamKind::number:
+      case ParamKind::integer: {
+        std::string s = p.kind == ParamKind::integer ? "an integer" : "a number";
+        if (p.min > -1e299) {
+          std::ostringstream o;
+          o << (p.min_exclusive ? " > " : " >= ") << p.min;
+          s += o.str();
+        }
+        if (p.max < 1e299) {
+          std::ostringstream o;
+          o << " and <= " << p.max;
+          s += o.str();
+        }
+        return s;
+      }
+      case ParamKind::choice: return "one of: " + join(p.choices);
+      case ParamKind::boolean: return "true or false";
+      case ParamKind::text: return "text";
+    }
+    return "?";
+  }
+
+  static double number(const std::map<std::string, YAML::Node>& v, const std::string& key,
+                       double def) {
+    auto it = v.find(key);
+    return it == v.end() ? def : it->second.as<double>();
+  }
+  static std::string str(const std::map<std::string, YAML::Node>& v, const std::string& key,
+                         const std::string& def) {
+    auto it = v.find(key);
+    return it == v.end() ? def : it->second.Scalar();
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+  std::set<std::string> overridden_;
+  mutable std::map<std::string, YAML::Node> key_nodes_;
+};
+
+void apply_override(YAML::Node root, const Override& o) {
+  std::vector<std::string> parts;
+  std::stringstream ss(o.path);
+  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(kOverrideSource, 1, 1, o.path, "value is not valid YAML: " + e.msg);
+  }
+  // Walk down creating maps; yaml-cpp nodes are handles, so reassignment edits the tree.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (next.IsDefined() && !next.IsMap() && !next.IsNull())
+      throw ConfigError(kOverrideSource, 1, 1, o.path,
+                        "'" + parts[i] + "' is a value, not a section");
+    if (!next.IsDefined() || next.IsNull()) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[parts[i]];
+    }
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+}
+
+Scenario parse(const YAML::Node& root_in, const std::string& source,
+               const std::vector<Override>& overrides) {
+  YAML::Node root = root_in;  // edited in place by overrides (marks of the file are kept)
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError(source, 1, 1, "", "a scenario must be a YAML mapping");
+  std::set<std::string> overridden;
+  for (const auto& o : overrides) {
+    apply_override(root, o);
+    overridden.insert(o.path);
+  }
+  Parser P(source, overridden);
+  Scenario sc;
+  sc.source = source;
+
+  // top level: only known keys; sections must be mappings
+  const ComponentSpec& top = *find_component("scenario", "");
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string k = it->first.as<std::string>();
+    const ParamSpec* p = top.find(k);
+    if (!p) {
+      std::vector<std::string> allowed;
+      for (const auto& q : top.params) allowed.push_back(q.key);
+      P.fail(it->first, k, "unknown key; expected one of: " + Parser::join(allowed));
+    }
+    if (k != "name" && k != "description" && !it->second.IsMap())
+      P.fail(it->second, k, "expected a mapping (section)");
+  }
+  for (const auto& p : top.params)
+    if (p.required && !root[p.key].IsDefined()) P.fail(root, p.key, "missing required section");
+  if (root["name"]) sc.name = root["name"].Scalar();
+  if (root["description"]) sc.description = root["description"].Scalar();
+
+  auto typed_section = [&](const std::string& section) -> std::pair<YAML::Node, const ComponentSpec*> {
+    YAML::Node n = root[section];
+    YAML::Node t = n["type"];
+    if (!t.IsDefined()) P.fail(n, section + ".type", "missing required field; expected one of: " +
+                                                         Parser::join(component_names(section)));
+    const std::string name = t.Scalar();
+    const ComponentSpec* spec = find_component(section, name);
+    if (!spec)
+      P.fail(t, section + ".type",
+             "unknown " + section + " \"" + name + "\"; expected one of: " +
+                 Parser::join(component_names(section)));
+    return {n, spec};
+  };
+
+  {  // model
+    auto [n, spec] = typed_section("model");
+    const auto v = P.validate(n, "model", *spec, {"type"});
+    sc.model.type = spec->name;
+    sc.model.gravity = Parser::number(v, "gravity", 1.0);
+    sc.model.epsilon = Parser::number(v, "epsilon", 0.0);
+  }
+  {  // controller
+    auto [n, spec] = typed_section("controller");
+    const auto v = P.validate(n, "controller", *spec, {"type"});
+    auto& c = sc.controller;
+    c.type = spec->name;
+    c.thrust_law = Parser::str(v, "thrust_law", c.thrust_law);
+    c.weight_ratio = Parser::number(v, "weight_ratio", c.weight_ratio);
+    c.virtual_control = Parser::str(v, "virtual_control", c.virtual_control);
+    c.c11 = Parser::number(v, "gains.c11", c.c11);
+    c.c12 = Parser::number(v, "gains.c12", c.c12);
+    c.c21 = Parser::number(v, "gains.c21", c.c21);
+    c.c22 = Parser::number(v, "gains.c22", c.c22);
+    c.d1 = Parser::number(v, "gains.d1", c.d1);
+    c.d2 = Parser::number(v, "gains.d2", c.d2);
+    if (v.count("epsilon")) c.epsilon = Parser::number(v, "epsilon", 0);
+    if (v.count("gravity")) c.gravity = Parser::number(v, "gravity", 1);
+  }
+  {  // initial state
+    YAML::Node n = root["initial_state"];
+    const ComponentSpec& spec = *find_component("initial_state", "");
+    const auto v = P.validate(n, "initial_state", spec);
+    const char* cp[] = {"lambda_x", "sigma_x", "lambda_y", "sigma_y"};
+    const char* cg[] = {"x", "vx", "y", "vy"};
+    bool any_cp = false, any_cg = false;
+    for (auto k : cp) any_cp = any_cp || v.count(k);
+    for (auto k : cg) any_cg = any_cg || v.count(k);
+    if (any_cp && any_cg) {
+      for (auto k : cg)
+        if (v.count(k))
+          P.fail(v.at(k), std::string("initial_state.") + k,
+                 "mixes CG coordinates (x, vx, y, vy) with control-point coordinates "
+                 "(lambda_*, sigma_*); use one set");
+    }
+    auto& is = sc.initial_state;
+    is.coordinates = any_cg ? Coordinates::centre_of_gravity : Coordinates::control_point;
+    const char** names = any_cg ? cg : cp;
+    for (int i = 0; i < 4; ++i) is.values[i] = Parser::number(v, names[i], 0.0);
+    is.values[4] = Parser::number(v, "theta", 0.0);
+    is.values[5] = Parser::number(v, "omega", 0.0);
+  }
+  {  // simulation
+    YAML::Node n = root["simulation"];
+    const ComponentSpec& spec = *find_component("simulation", "");
+    const auto v = P.validate(n, "simulation", spec);
+    auto& o = sc.simulation.options;
+    o.duration = Parser::number(v, "duration", o.duration);
+    o.sample_period = Parser::number(v, "sample_period", o.sample_period);
+    o.integrator = Parser::str(v, "integrator", "dopri5") == "rk4" ? Integrator::rk4 : Integrator::dopri5;
+    o.rtol = Parser::number(v, "rtol", o.rtol);
+    o.atol = Parser::number(v, "atol", o.atol);
+    o.initial_step = Parser::number(v, "initial_step", o.initial_step);
+    o.max_step = Parser::number(v, "max_step", o.max_step);
+    o.fixed_step = Parser::number(v, "fixed_step", o.fixed_step);
+    o.control_rate = Parser::number(v, "control_rate", o.control_rate);
+    o.max_steps = static_cast<std::size_t>(Parser::number(v, "max_steps", 1e7));
+    o.divergence_threshold = Parser::number(v, "divergence_threshold", o.divergence_threshold);
+    sc.simulation.settle_tolerance = Parser::number(v, "settle_tolerance", 0.05);
+    if (o.sample_period > o.duration)
+      P.fail(v.count("sample_period") ? v.at("sample_period") : n, "simulation.sample_period",
+             "expected a number <= simulation.duration");
+  }
+  YAML::Emitter em;
+  em << root;
+  sc.resolved_yaml = em.c_str();
+  return sc;
+}
+
+}  // namespace
+
+Override parse_override(const std::string& argument) {
+  const auto eq = argument.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(kOverrideSource, 1, 1, argument, "expected key.path=value");
+  Override o{argument.substr(0, eq), argument.substr(eq + 1)};
+  if (o.path.front() == '.' || o.path.back() == '.' || o.path.find("..") != std::string::npos)
+    throw ConfigError(kOverrideSource, 1, 1, o.path, "malformed key path");
+  return o;
+}
+
+Scenario load_scenario_text(const std::string& yaml, const std::string& source,
+                            const std::vector<Override>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(source, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
+  }
+  return parse(root, source, overrides);
+}
+
+Scenario load_scenario_file(const std::string& path, const std::vector<Override>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, 1, 1, "", "cannot open the scenario file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return load_scenario_text(buf.str(), path, overrides);
+}
+
+}  // namespace vtolkit::app
