@@ -123,6 +123,36 @@ void BM_ComputeAny(benchmark::State& state) {
   run_compute(state, controller);
 }
 
+/// Latency of one evaluation: the next call's state depends on the previous call's output (through
+/// a multiplication by a zero the compiler cannot see), so calls cannot overlap. This is the figure
+/// for one control update in flight software; the benchmarks above measure pipelined throughput.
+template <class S, template <class> class Law>
+void BM_ComputeLatency(benchmark::State& state) {
+  CascadeController<S, PlainVirtualControl<S>, Law<S>> controller;
+  controller.thrust_law = make_law<Law<S>>();
+  using Memory = typename decltype(controller)::Memory;
+  std::array<ControlPointState<S>, kStates> ps;
+  std::array<Memory, kStates> ms;
+  const auto states = random_states();
+  for (std::size_t i = 0; i < kStates; ++i) {
+    ps[i] = cast_state<S>(states[i]);
+    ms[i] = controller.initial_memory(ps[i]);
+  }
+  S zero = S(0);
+  benchmark::DoNotOptimize(zero);
+  S carry = S(0);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    ControlPointState<S> p = ps[i];
+    p.omega += zero * carry;
+    const auto out = controller.compute(p, ms[i]);
+    carry = out.u2 + out.u1 + out.diag.psi_norm + out.memory_rate.k2_ref;
+    i = (i + 1) & (kStates - 1);
+  }
+  benchmark::DoNotOptimize(carry);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 BENCHMARK(BM_Compute<double, Conventional>);
 BENCHMARK(BM_Compute<double, Modified>);
 BENCHMARK(BM_Compute<double, ModifiedNonNegative>);
@@ -139,6 +169,10 @@ BENCHMARK(BM_ComputeAny<float, Conventional>);
 BENCHMARK(BM_ComputeAny<float, Modified>);
 BENCHMARK(BM_ComputeAny<float, ModifiedNonNegative>);
 BENCHMARK(BM_ComputeAny<float, Weighted>);
+BENCHMARK(BM_ComputeLatency<double, Conventional>);
+BENCHMARK(BM_ComputeLatency<double, ModifiedNonNegative>);
+BENCHMARK(BM_ComputeLatency<float, Conventional>);
+BENCHMARK(BM_ComputeLatency<float, ModifiedNonNegative>);
 
 // ---------------------------------------------------------------------------------------------
 // Closed loop: one right-hand side and whole runs.
@@ -212,14 +246,41 @@ void BM_Simulate40s(benchmark::State& state) {
   if (rep.status != RunStatus::ok) state.SkipWithError(to_string(rep.status));
   state.counters["rhs_evals"] = static_cast<double>(rep.rhs_evaluations);
   state.counters["steps"] = static_cast<double>(rep.steps);
-  state.counters["ns_per_rhs"] = benchmark::Counter(
-      static_cast<double>(rep.rhs_evaluations) * 1e-9,
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void sim_args(benchmark::internal::Benchmark* b) {
   b->ArgNames({"rk4", "sample_ms"})->Args({0, 10})->Args({0, 0})->Args({1, 10})->Unit(benchmark::kMicrosecond);
 }
+
+/// Lower bound for the driver: the same dopri5 dense-output stepper at rtol = atol = 1e-9 through
+/// Odeint's integrate_adaptive, with no status checks, no samples and no observer-side controller
+/// evaluations. The gap to BM_Simulate40s/rk4:0/sample_ms:0 is the driver's own overhead.
+template <class Loop, class Law>
+void BM_RawDopri5_40s(benchmark::State& state) {
+  namespace odeint = boost::numeric::odeint;
+  using State = typename Loop::State;
+  const Loop loop = make_loop<Loop, Law>();
+  const State x0 = loop.initial_state(fig3_6_initial_state());
+  std::size_t rhs = 0, steps = 0;
+  for (auto _ : state) {
+    State x = x0;
+    rhs = 0;
+    auto sys = [&](const State& xi, State& dxi, double t) {
+      ++rhs;
+      loop(xi, dxi, t);
+    };
+    steps = odeint::integrate_adaptive(
+        odeint::make_dense_output(1e-9, 1e-9, odeint::runge_kutta_dopri5<State>()), sys, x, 0.0, 40.0,
+        1e-3);
+    benchmark::DoNotOptimize(x);
+  }
+  state.counters["rhs_evals"] = static_cast<double>(rhs);
+  state.counters["steps"] = static_cast<double>(steps);
+}
+
+BENCHMARK(BM_RawDopri5_40s<StaticLoop<Conventional<double>>, Conventional<double>>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RawDopri5_40s<StaticLoop<ModifiedNonNegative<double>>, ModifiedNonNegative<double>>)
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_Simulate40s<StaticLoop<Conventional<double>>, Conventional<double>>)->Apply(sim_args);
 BENCHMARK(BM_Simulate40s<StaticLoop<ModifiedNonNegative<double>>, ModifiedNonNegative<double>>)->Apply(sim_args);
