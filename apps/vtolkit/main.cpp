@@ -33,7 +33,7 @@ void print_summary(const Scenario& s, const RunResult& r, std::ostream& out) {
   const auto& m = r.metrics;
   out << (s.name.empty() ? s.source : s.name) << ": status " << to_string(r.report.status)
       << " at t = " << fmt(r.report.t_end) << " s (" << r.report.steps << " steps, "
-      << r.report.rhs_evaluations << " rhs evaluations)\n";
+      << r.report.rhs_evaluations << " rhs evaluations, " << r.report.events << " events)\n";
   out << "  int|mu|dt " << fmt(m.cost_mu) << "   int(|u1|-g)dt " << fmt(m.cost_u1)
       << "   int|u2|dt " << fmt(m.cost_u2) << "   total " << fmt(m.cost_total) << "\n";
   out << "  peak |mu| " << fmt(m.peak_mu) << "   u1(0) " << fmt(m.initial_u1) << "   u1 in ["
@@ -88,8 +88,11 @@ int cmd_list() {
       std::cout << "\n";
     }
   }
-  std::cout << "\nCSV columns of a PVTOL run:\n  ";
-  const auto& cols = pvtol_columns();
+  ControllerConfig dyn;
+  dyn.virtual_control = "dynamic";
+  std::cout << "\nCSV columns of a PVTOL run (the last six only with a saturated/dynamic virtual "
+               "control):\n  ";
+  const auto cols = pvtol_columns(dyn);
   for (std::size_t i = 0; i < cols.size(); ++i) std::cout << (i ? "," : "") << cols[i];
   std::cout << "\n";
   return 0;

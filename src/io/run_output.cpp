@@ -37,7 +37,9 @@ std::string summary_json(const Scenario& s, const RunResult& r) {
                      {"fixed_step", o.fixed_step},
                      {"control_rate", o.control_rate},
                      {"steps", r.report.steps},
-                     {"rhs_evaluations", r.report.rhs_evaluations}};
+                     {"rhs_evaluations", r.report.rhs_evaluations},
+                     {"events", r.report.events},
+                     {"locate_events", o.locate_events}};
   j["status"] = to_string(r.report.status);
   j["t_end"] = r.report.t_end;
   if (!r.report.message.empty()) j["message"] = r.report.message;

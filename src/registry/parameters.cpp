@@ -91,7 +91,7 @@ std::vector<ComponentSpec> build() {
   v.push_back(
       {"controller", "cascade",
        "Cascade: virtual control -> inversion (k1, k2) -> thrust law -> roll backstepping.",
-       "Ch. 3 (3.17)-(3.37), (3.56), (3.62), (3.69)-(3.70); Ch. 4 (4.2)",
+       "Ch. 3 (3.17)-(3.37), (3.56), (3.62), (3.69)-(3.70); Ch. 4 (4.2), (4.14)-(4.17), (4.18)-(4.24), (4.44)-(4.45)",
        {choice("thrust_law", "modified-nonnegative",
                {"conventional", "modified", "modified-nonnegative", "weighted",
                 "weighted-nonnegative"},
@@ -99,8 +99,21 @@ std::vector<ComponentSpec> build() {
                "min |W psi| (3.69) | its non-negative clamp"),
         nonnegative("weight_ratio", "1.0", "-",
                     "wx^2/wy^2 of the weighted law (3.66); 0 = vertical linearisation (3.70)"),
-        choice("virtual_control", "plain", {"plain"},
-               "a_d: -C1 lambda - C2 sigma (4.2); Chapter 4 adds its cures"),
+        choice("virtual_control", "plain", {"plain", "saturated", "dynamic"},
+               "a_d: -C1 lambda - C2 sigma (4.2, controller A) | [a_dx, b0 phi(a_dy)] (4.14, "
+               "controller B) | a_d + delta with added dynamics (4.18-4.23, controller C)"),
+        num("b0", "0.5", "m/s^2", "saturated: vertical bound of a_d, 0 < b0 < g (4.14)", 0.0, true),
+        choice("saturation", "tanh", {"tanh", "algebraic", "arctan"},
+               "saturated: phi = tanh s | s/sqrt(1+s^2) | (2/pi) atan(pi s/2)"),
+        num("c0", "0.8", "-", "dynamic: radius of the active region |a_d - g| < c0 g, 0 < c0 < 1",
+            0.0, true, 1.0),
+        positive("D1", "100", "1/s^2", "dynamic: delta stiffness (4.22)"),
+        positive("D2", "20", "1/s", "dynamic: delta damping (4.22)"),
+        nonnegative("K", "50", "-", "dynamic: deflection gain of h2 (4.45)"),
+        choice("repulsion", "thesis", {"thesis", "inverse"},
+               "dynamic: f(s) = 1/s + s/(c0 g)^2 - 2/(c0 g) (4.44) | 1/s - 1/(c0 g)"),
+        choice("deflection", "thesis", {"thesis", "none"},
+               "dynamic: h2 of (4.45) | h2 = 0 (radial repulsion only)"),
         positive("gains.c11", "1.0", "1/s^2", "horizontal position gain (3.17)"),
         positive("gains.c12", "2.0", "1/s", "horizontal velocity gain (3.17)"),
         positive("gains.c21", "1.0", "1/s^2", "vertical position gain (3.17)"),
@@ -141,6 +154,14 @@ std::vector<ComponentSpec> build() {
         [] {
           ParamSpec p = positive("max_steps", "10000000", "-", "accepted steps before max_steps");
           p.kind = ParamKind::integer;
+          return p;
+        }(),
+        [] {
+          ParamSpec p;
+          p.key = "locate_events";
+          p.kind = ParamKind::boolean;
+          p.default_text = "true";
+          p.meaning = "dopri5: locate switches of the control law (clamp, Ch. 4 force) as events";
           return p;
         }(),
         positive("divergence_threshold", "1.0e8", "-",

@@ -28,9 +28,39 @@ AnyThrustLaw<double> make_thrust_law(const ControllerConfig& c) {
   return t;
 }
 
+AnyVirtualControl<double> make_virtual_control(const ControllerConfig& c, double gravity) {
+  const TranslationalGains<double> gains{c.c11, c.c12, c.c21, c.c22};
+  AnyVirtualControl<double> v;
+  if (c.virtual_control == "plain") {
+    v.part = PlainVirtualControl<double>{gains};
+  } else if (c.virtual_control == "saturated") {
+    SaturatedVirtualControl<double> p;
+    p.gains = gains;
+    p.b0 = c.b0;
+    p.saturation = c.saturation == "algebraic" ? SaturationKind::algebraic
+                   : c.saturation == "arctan"  ? SaturationKind::arctan
+                                               : SaturationKind::tanh;
+    v.part = p;
+  } else if (c.virtual_control == "dynamic") {
+    DynamicVirtualControl<double> p;
+    p.gains = gains;
+    p.gravity = gravity;
+    p.c0 = c.c0;
+    p.D1 = c.D1;
+    p.D2 = c.D2;
+    p.K = c.K;
+    p.repulsion = c.repulsion == "inverse" ? RepulsionProfile::inverse : RepulsionProfile::thesis;
+    p.deflection = c.deflection == "none" ? DeflectionProfile::none : DeflectionProfile::thesis;
+    v.part = p;
+  } else {
+    throw std::invalid_argument("unknown virtual control " + c.virtual_control);
+  }
+  return v;
+}
+
 PvtolCascade make_pvtol_cascade(const ControllerConfig& c, const ModelConfig& m) {
   PvtolCascade k;
-  k.virtual_control.gains = {c.c11, c.c12, c.c21, c.c22};
+  k.virtual_control = make_virtual_control(c, c.gravity.value_or(m.gravity));
   k.thrust_law = make_thrust_law(c);
   k.attitude.gains = {c.d1, c.d2};
   k.gravity = c.gravity.value_or(m.gravity);
@@ -52,11 +82,14 @@ std::size_t TimeSeries::column(const std::string& name) const {
   throw std::out_of_range("no column " + name);
 }
 
-const std::vector<std::string>& pvtol_columns() {
-  static const std::vector<std::string> cols = {
+std::vector<std::string> pvtol_columns(const ControllerConfig& c) {
+  std::vector<std::string> cols = {
       "t",      "lambda_x", "sigma_x", "lambda_y", "sigma_y", "theta",   "omega",    "x",
       "vx",     "y",        "vy",      "u1",       "u2",      "u1_bar",  "k1",       "k2",
       "k2_dot", "k2_ddot",  "zeta1",   "zeta2",    "psi_norm", "ad_x",   "ad_y",     "mu_norm"};
+  if (c.virtual_control != "plain") cols.insert(cols.end(), {"ad_plain_x", "ad_plain_y"});
+  if (c.virtual_control == "dynamic")
+    cols.insert(cols.end(), {"delta_x", "delta_y", "delta_dot_x", "delta_dot_y"});
   return cols;
 }
 
@@ -69,7 +102,11 @@ RunResult run_scenario(const Scenario& s, bool record_series) {
   Loop::State x = loop.initial_state(initial_cg_state(s));
 
   RunResult r;
-  if (record_series) r.series.columns = pvtol_columns();
+  if (record_series) r.series.columns = pvtol_columns(s.controller);
+  const bool cured = s.controller.virtual_control != "plain";
+  const bool dynamic = s.controller.virtual_control == "dynamic";
+  const TranslationalGains<double> gains{s.controller.c11, s.controller.c12, s.controller.c21,
+                                         s.controller.c22};
   MetricsAccumulator acc(s.simulation.settle_tolerance);
   auto& data = r.series.data;
   auto on_sample = [&](double t, const Loop::State& xs, const Loop::Output& out) {
@@ -84,6 +121,15 @@ RunResult run_scenario(const Scenario& s, bool record_series) {
                           out.u2, d.u1_bar,   d.k1,      d.k2,       d.k2_dot,   d.k2_ddot,
                           d.zeta1, d.zeta2,   d.psi_norm, d.a_d.x(), d.a_d.y(),  mu};
     data.insert(data.end(), std::begin(row), std::end(row));
+    if (cured) {
+      const Vec2<double> a = gains.apply(Vec2<double>(p.lambda_x, p.lambda_y),
+                                         Vec2<double>(p.sigma_x, p.sigma_y));
+      data.insert(data.end(), {a.x(), a.y()});
+    }
+    if (dynamic) {
+      const auto m = Loop::memory(xs).virtual_control;
+      data.insert(data.end(), {m.delta.x(), m.delta.y(), m.delta_dot.x(), m.delta_dot.y()});
+    }
   };
   auto on_step = [&](double, const Loop::State& xs, const Loop::Output& out) {
     acc.point(Loop::mu_norm(loop.control_point(xs)), out.u1, out.u2, out.diag.psi_norm);

@@ -8,7 +8,7 @@
 #include "scenario/scenario.hpp"
 #include "vtolkit/control/any_thrust_law.hpp"
 #include "vtolkit/control/cascade_controller.hpp"
-#include "vtolkit/control/plain_virtual_control.hpp"
+#include "vtolkit/control/any_virtual_control.hpp"
 #include "vtolkit/models/pvtol.hpp"
 #include "vtolkit/sim/metrics.hpp"
 #include "vtolkit/sim/simulate.hpp"
@@ -16,10 +16,11 @@
 namespace vtolkit::app {
 
 using PvtolCascade =
-    CascadeController<double, PlainVirtualControl<double>, AnyThrustLaw<double>>;
+    CascadeController<double, AnyVirtualControl<double>, AnyThrustLaw<double>>;
 
 Pvtol<double> make_pvtol(const ModelConfig& m);
 AnyThrustLaw<double> make_thrust_law(const ControllerConfig& c);
+AnyVirtualControl<double> make_virtual_control(const ControllerConfig& c, double gravity);
 PvtolCascade make_pvtol_cascade(const ControllerConfig& c, const ModelConfig& m);
 
 /// The initial CG state of the plant described by a scenario (converting from control-point
@@ -45,7 +46,9 @@ struct RunResult {
 /// that is report.status.
 RunResult run_scenario(const Scenario& s, bool record_series = true);
 
-/// The CSV column names of a PVTOL run, in order.
-const std::vector<std::string>& pvtol_columns();
+/// The CSV column names of a PVTOL run with this controller, in order: the common columns, then
+/// ad_plain_x, ad_plain_y (the uncured -C1 lambda - C2 sigma) for saturated/dynamic virtual
+/// controls, then delta_x, delta_y, delta_dot_x, delta_dot_y for the dynamic one.
+std::vector<std::string> pvtol_columns(const ControllerConfig& c);
 
 }  // namespace vtolkit::app

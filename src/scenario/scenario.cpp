@@ -269,6 +269,18 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
     c.d2 = Parser::number(v, "gains.d2", c.d2);
     if (v.count("epsilon")) c.epsilon = Parser::number(v, "epsilon", 0);
     if (v.count("gravity")) c.gravity = Parser::number(v, "gravity", 1);
+    c.b0 = Parser::number(v, "b0", c.b0);
+    c.saturation = Parser::str(v, "saturation", c.saturation);
+    c.c0 = Parser::number(v, "c0", c.c0);
+    c.D1 = Parser::number(v, "D1", c.D1);
+    c.D2 = Parser::number(v, "D2", c.D2);
+    c.K = Parser::number(v, "K", c.K);
+    c.repulsion = Parser::str(v, "repulsion", c.repulsion);
+    c.deflection = Parser::str(v, "deflection", c.deflection);
+    const double g = c.gravity.value_or(sc.model.gravity);
+    if (!(c.b0 < g))
+      P.fail(v.count("b0") ? v.at("b0") : n, "controller.b0",
+             "expected a number < g = " + std::to_string(g) + " (0 < b0 < g keeps a_d off the singular point)");
   }
   {  // initial state
     YAML::Node n = root["initial_state"];
@@ -309,6 +321,7 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
     o.control_rate = Parser::number(v, "control_rate", o.control_rate);
     o.max_steps = static_cast<std::size_t>(Parser::number(v, "max_steps", 1e7));
     o.divergence_threshold = Parser::number(v, "divergence_threshold", o.divergence_threshold);
+    if (v.count("locate_events")) o.locate_events = v.at("locate_events").as<bool>();
     sc.simulation.settle_tolerance = Parser::number(v, "settle_tolerance", 0.05);
     if (o.sample_period > o.duration)
       P.fail(v.count("sample_period") ? v.at("sample_period") : n, "simulation.sample_period",

@@ -23,6 +23,10 @@ struct ControllerConfig {
   std::string thrust_law = "modified-nonnegative";
   double weight_ratio = 1.0;
   std::string virtual_control = "plain";
+  double b0 = 0.5;                  ///< saturated (4.14)
+  std::string saturation = "tanh";
+  double c0 = 0.8, D1 = 100, D2 = 20, K = 50;  ///< dynamic (4.18)-(4.23), (4.44)-(4.45)
+  std::string repulsion = "thesis", deflection = "thesis";
   double c11 = 1, c12 = 2, c21 = 1, c22 = 2, d1 = 1, d2 = 2;
   std::optional<double> epsilon;  ///< default: the model's
   std::optional<double> gravity;  ///< default: the model's

@@ -22,6 +22,15 @@ struct AnyThrustLaw {
   S rate(const Vec2<S>& F, const Vec2<S>& F_dot, S c, S s, S omega) const noexcept {
     return std::visit([&](const auto& l) { return l.rate(F, F_dot, c, s, omega); }, law);
   }
+  /// Sign changes mark a switch of the law (the non-negative clamp); +1 for smooth laws.
+  S switching(const Vec2<S>& F, S c, S s) const noexcept {
+    return std::visit(
+        [&](const auto& l) -> S {
+          if constexpr (requires { l.switching(F, c, s); }) return l.switching(F, c, s);
+          else return S(1);
+        },
+        law);
+  }
 };
 
 }  // namespace vtolkit

@@ -14,6 +14,7 @@
 // function of integrated state) and the virtual control's own memory.
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include "vtolkit/control/attitude_backstepping.hpp"
@@ -117,7 +118,7 @@ struct CascadeController {
     const Vec2<S> a_d_dot = virtual_control.rate(lambda, sigma, a, a_d, vm);
     const S u_bar_dot = thrust_law.rate(F, a_d_dot, c, s, p.omega);
     const Vec2<S> a_dot = r_prime * (p.omega * u_bar) + r * u_bar_dot;     // (4.11)
-    const Vec2<S> a_d_ddot = virtual_control.accel(a, a_dot, a_d, a_d_dot, vm);
+    const Vec2<S> a_d_ddot = virtual_control.accel(lambda, sigma, a, a_dot, a_d, a_d_dot, vm);
     // 2. inversion
     const DesiredThrustAttitude<S> k =
         invert_thrust_attitude(F, a_d_dot, a_d_ddot, mem.k2_ref, gravity);
@@ -144,6 +145,33 @@ struct CascadeController {
     d.psi_norm = d.psi.norm();
     d.u1_bar = u_bar;
     d.u1_bar_dot = u_bar_dot;
+    return out;
+  }
+
+  /// Switching functions of the parts: a sign change between two accepted steps marks a
+  /// discontinuity of the right-hand side (the non-negative clamp engaging, the added-dynamics
+  /// force switching on at the c0 g circle or flipping its deflection). The simulator locates it
+  /// as an event and restarts the integrator there. Parts without switches contribute +1.
+  static constexpr int switch_count = 3;
+  std::array<S, switch_count> switching(const ControlPointState<S>& p,
+                                        const Memory& mem) const noexcept {
+    using std::cos;
+    using std::sin;
+    std::array<S, switch_count> out{S(1), S(1), S(1)};
+    const Vec2<S> lambda(p.lambda_x, p.lambda_y), sigma(p.sigma_x, p.sigma_y);
+    const Vec2<S> g_vec(S(0), -gravity);
+    const S c = cos(p.theta), s = sin(p.theta);
+    const auto& vm = mem.virtual_control;
+    const Vec2<S> a_d = virtual_control.value(lambda, sigma, vm);
+    const Vec2<S> F = a_d - g_vec;
+    if constexpr (requires { thrust_law.switching(F, c, s); }) out[0] = thrust_law.switching(F, c, s);
+    if constexpr (requires { virtual_control.switching(a_d, a_d); }) {
+      const Vec2<S> a = thrust_direction(c, s) * thrust_law.value(F, c, s) + g_vec;
+      const Vec2<S> a_d_dot = virtual_control.rate(lambda, sigma, a, a_d, vm);
+      const auto sw = virtual_control.switching(a_d, a_d_dot);
+      out[1] = sw[0];
+      out[2] = sw[0] < S(0) ? sw[1] : S(1);  // the deflection sign matters only inside the circle
+    }
     return out;
   }
 

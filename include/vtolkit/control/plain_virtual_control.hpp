@@ -21,8 +21,9 @@ struct PlainVirtualControl {
                const Vec2<S>& /*value*/, const Memory&) const noexcept {
     return gains.apply(sigma, a);  // (4.9)
   }
-  Vec2<S> accel(const Vec2<S>& a, const Vec2<S>& a_dot, const Vec2<S>& /*value*/,
-                const Vec2<S>& /*rate*/, const Memory&) const noexcept {
+  Vec2<S> accel(const Vec2<S>& /*lambda*/, const Vec2<S>& /*sigma*/, const Vec2<S>& a,
+                const Vec2<S>& a_dot, const Vec2<S>& /*value*/, const Vec2<S>& /*rate*/,
+                const Memory&) const noexcept {
     return gains.apply(a, a_dot);  // (4.10)
   }
   Memory memory_rate(const Vec2<S>&, const Vec2<S>&, const Memory&) const noexcept { return {}; }

@@ -72,6 +72,8 @@ struct NonNegativeThrustLaw {
   S rate(const Vec2<S>& F, const Vec2<S>& F_dot, S c, S s, S omega) const noexcept {
     return law.value(F, c, s) > S(0) ? law.rate(F, F_dot, c, s, omega) : S(0);
   }
+  /// Switching function: the clamp engages where the unconstrained law crosses 0 (u1' jumps).
+  S switching(const Vec2<S>& F, S c, S s) const noexcept { return law.value(F, c, s); }
 };
 
 }  // namespace vtolkit

@@ -49,6 +49,12 @@ struct PvtolClosedLoop {
   /// Controller output at an augmented state.
   Output control(const State& x) const noexcept { return controller.compute(plant_state(x), memory(x)); }
 
+  /// Switching functions at an augmented state (see CascadeController::switching).
+  static constexpr int switch_count = Controller::switch_count;
+  std::array<S, switch_count> switching(const State& x) const noexcept {
+    return controller.switching(to_control_point(plant_state(x), controller.epsilon), memory(x));
+  }
+
   /// Control-point state of the true plant (model epsilon).
   ControlPointState<S> control_point(const State& x) const noexcept {
     return to_control_point(plant_state(x), plant.params.epsilon);

@@ -10,9 +10,16 @@
 // The run ends early with a status: `diverged` (non-finite state or |x| beyond the divergence
 // threshold), `singular` (the controller's inversion is singular at an accepted state) or
 // `max_steps`. Rejected trial points never decide a status.
+//
+// Events (dopri5, continuous control): the control laws switch where a part's switching function
+// changes sign (the non-negative clamp, the added-dynamics force of Chapter 4). After each accepted
+// step the switching functions are compared with those at the step's start; on a sign change the
+// crossing is located by bisection on the dense output, the interval up to it is integrated again
+// from the step's start (so no step straddles the discontinuity) and the stepper restarts there.
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -46,6 +53,8 @@ struct SimulationOptions {
   double fixed_step = 1e-3;      ///< rk4 step [s]
   double control_rate = 0.0;     ///< [Hz]; 0 = continuous control
   std::size_t max_steps = 10'000'000;
+  bool locate_events = true;     ///< dopri5: locate switches of the control law as events
+  std::size_t max_events = 100'000;  ///< beyond this, switches are left to step-size control
   double divergence_threshold = 1e8;  ///< |state| beyond this is divergence
 };
 
@@ -54,6 +63,7 @@ struct SimulationReport {
   double t_end = 0.0;            ///< time reached (the failure time for a failed run)
   std::size_t steps = 0;         ///< accepted steps
   std::size_t rhs_evaluations = 0;
+  std::size_t events = 0;        ///< located switches (integrator restarts)
   std::string message;
 };
 
@@ -86,7 +96,15 @@ struct CountingSystem {
     ++*count;
     (*loop)(x, dx, t);
   }
+  auto switching(const typename Loop::State& x) const noexcept { return loop->switching(x); }
 };
+
+/// Switching functions of a system (an empty array when it has none).
+template <class System, class State>
+auto switching_of(const System& sys, const State& x) noexcept {
+  if constexpr (requires { sys.switching(x); }) return sys.switching(x);
+  else return std::array<double, 0>{};
+}
 
 template <class Loop>
 struct HeldSystem {
@@ -119,7 +137,11 @@ bool integrate_segment(System sys, State& x, double t0, double t1, const Simulat
                                              odeint::runge_kutta_dopri5<State>());
     const double span = t1 - t0;
     stepper.initialize(x, t0, std::min(o.initial_step, span));
-    State xs;
+    State xs, xa;
+    constexpr bool has_events = requires(const System& q, const State& y) { q.switching(y); };
+    using Switches = decltype(switching_of(sys, x));
+    Switches sw_a = switching_of(sys, x);
+    double last_dt = std::min(o.initial_step, span);
     while (stepper.current_time() < t1 * (1 - 1e-15) - 1e-300) {
       if (rep.steps >= o.max_steps) {
         rep.status = RunStatus::max_steps;
@@ -127,6 +149,8 @@ bool integrate_segment(System sys, State& x, double t0, double t1, const Simulat
         x = stepper.current_state();
         return false;
       }
+      const double ta = stepper.current_time();
+      xa = stepper.current_state();
       try {
         stepper.do_step(sys);
       } catch (const odeint::step_adjustment_error& e) {
@@ -139,9 +163,61 @@ bool integrate_segment(System sys, State& x, double t0, double t1, const Simulat
       ++rep.steps;
       const double tc = stepper.current_time();
       const State& xc = stepper.current_state();
+      last_dt = tc - ta;
       if (!check(tc, xc, rep)) {
         x = xc;
         return false;
+      }
+      if constexpr (has_events) {
+        if (o.locate_events && rep.events < o.max_events) {
+          const Switches sw_b = switching_of(sys, xc);
+          // earliest sign change of any switching function, located on the dense output
+          double t_event = tc;
+          bool found = false;
+          for (std::size_t i = 0; i < sw_a.size(); ++i) {
+            if ((sw_a[i] > 0) == (sw_b[i] > 0)) continue;
+            double lo = ta, hi = tc;
+            const bool lo_positive = sw_a[i] > 0;
+            for (int it = 0; it < 60 && hi - lo > 1e-13 * (1 + std::abs(hi)); ++it) {
+              const double mid = 0.5 * (lo + hi);
+              stepper.calc_state(mid, xs);
+              if ((switching_of(sys, xs)[i] > 0) == lo_positive) lo = mid;
+              else hi = mid;
+            }
+            if (hi < t_event) t_event = hi;
+            found = true;
+          }
+          const double eps_t = 1e-10 * (1 + std::abs(ta));
+          if (found && t_event - ta > eps_t && t_event < tc) {
+            // Redo [ta, t_event] from the accepted state at ta so that no step straddles the
+            // discontinuity, emit the samples inside it, and restart the stepper at the event.
+            auto ctrl = odeint::make_controlled(o.atol, o.rtol, odeint::runge_kutta_dopri5<State>());
+            State xe = xa;
+            double te = ta;
+            const double dt0 = std::max((t_event - ta) / 4, 1e-12);
+            const std::size_t n_samples_e = clock.count();
+            while (clock.k < n_samples_e && clock.time(clock.k) <= t_event) {
+              const double ts = clock.time(clock.k);
+              if (ts > te) {
+                odeint::integrate_adaptive(ctrl, sys, xe, te, ts, dt0);
+                te = ts;
+              }
+              on_sample(ts, xe);
+              ++clock.k;
+            }
+            if (t_event > te) odeint::integrate_adaptive(ctrl, sys, xe, te, t_event, dt0);
+            if (!check(t_event, xe, rep)) {
+              x = xe;
+              return false;
+            }
+            ++rep.events;
+            on_step(t_event, xe);
+            stepper.initialize(xe, t_event, std::max(last_dt, 1e-9));
+            sw_a = switching_of(sys, xe);
+            continue;
+          }
+          sw_a = sw_b;
+        }
       }
       emit_until(std::min(tc, t1), [&](double ts) -> const State& {
         stepper.calc_state(ts, xs);
