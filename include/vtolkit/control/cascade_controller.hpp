@@ -100,11 +100,15 @@ struct CascadeController {
   Output compute(const ControlPointState<S>& p, const Memory& mem) const noexcept {
     using std::cos;
     using std::sin;
+    return compute(p, mem, S(cos(p.theta)), S(sin(p.theta)));
+  }
+
+  /// The same with c = cos(theta), s = sin(theta) supplied by a caller that already has them.
+  Output compute(const ControlPointState<S>& p, const Memory& mem, S c, S s) const noexcept {
     Output out;
     CascadeDiagnostics<S>& d = out.diag;
     const Vec2<S> lambda(p.lambda_x, p.lambda_y), sigma(p.sigma_x, p.sigma_y);
     const Vec2<S> g_vec(S(0), -gravity);
-    const S c = cos(p.theta), s = sin(p.theta);
     const Vec2<S> r = thrust_direction(c, s);
     const Vec2<S> r_prime = thrust_direction_derivative(c, s);
     const auto& vm = mem.virtual_control;
@@ -178,7 +182,10 @@ struct CascadeController {
   /// The control law from a measurement at the centre of gravity (CG coordinates, eq. 2.24):
   /// converts to the control point with the controller's epsilon.
   Output compute(const PvtolState<S>& cg, const Memory& mem) const noexcept {
-    return compute(to_control_point(cg, epsilon), mem);
+    using std::cos;
+    using std::sin;
+    const S c = cos(cg.theta), s = sin(cg.theta);
+    return compute(to_control_point(cg, epsilon, c, s), mem, c, s);
   }
 };
 

@@ -49,8 +49,9 @@ DesiredThrustAttitude<S> invert_thrust_attitude(const Vec2<S>& F, const Vec2<S>&
   const S n = X * F_dot.y() - F_dot.x() * Y;
   const S n_dot = X * F_ddot.y() - F_ddot.x() * Y;
   const S m = X * F_dot.x() + Y * F_dot.y();
-  r.k2_dot = n / k1_sq;                                            // (3.26)
-  r.k2_ddot = n_dot / k1_sq - S(2) * n * m / (k1_sq * k1_sq);      // (3.27)
+  const S inv_k1_sq = S(1) / k1_sq;
+  r.k2_dot = n * inv_k1_sq;                                        // (3.26)
+  r.k2_ddot = (n_dot - S(2) * n * m * inv_k1_sq) * inv_k1_sq;      // (3.27)
   r.k1_dot = m / r.k1;                                             // (3.36)
   return r;
 }

@@ -70,7 +70,13 @@ struct NonNegativeThrustLaw {
     return u > S(0) ? u : S(0);  // (3.62)
   }
   S rate(const Vec2<S>& F, const Vec2<S>& F_dot, S c, S s, S omega) const noexcept {
-    return law.value(F, c, s) > S(0) ? law.rate(F, F_dot, c, s, omega) : S(0);
+    const S u = law.value(F, c, s);
+    if (u < S(0)) return S(0);
+    const S r = law.rate(F, F_dot, c, s, omega);
+    // On the switching surface (u == 0, e.g. Fig. 3.5 at t = 0) the rate the trajectory follows is
+    // the right derivative of max(0, u): the law's own where it switches the thrust on ((3.62)
+    // keeps zeta1 = +-pi/2 on the k1 cos zeta1 branch), 0 where it would go negative.
+    return (u > S(0) || r > S(0)) ? r : S(0);
   }
   /// Switching function: the clamp engages where the unconstrained law crosses 0 (u1' jumps).
   S switching(const Vec2<S>& F, S c, S s) const noexcept { return law.value(F, c, s); }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 namespace vtolkit {
 
@@ -15,6 +16,17 @@ template <class S>
 S wrap_to_pi(S a) noexcept {
   using std::floor;
   const S two_pi = S(2) * kPi<S>;
+  if constexpr (std::is_floating_point_v<S>) {
+    // Fast path (no libm call): round to the nearest multiple of 2 pi by integer conversion.
+    const S q = a * (S(1) / two_pi);
+    if (q < S(1e15) && q > S(-1e15)) {
+      const long long k = static_cast<long long>(q + (q >= S(0) ? S(0.5) : S(-0.5)));
+      S w = a - two_pi * static_cast<S>(k);  // in [-pi, pi] up to rounding
+      if (w <= -kPi<S>) w += two_pi;
+      if (w > kPi<S>) w -= two_pi;
+      return w;
+    }
+  }
   S w = a - two_pi * floor((a + kPi<S>) / two_pi);  // in [-pi, pi)
   if (w <= -kPi<S>) w += two_pi;
   return w;

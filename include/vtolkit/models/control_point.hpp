@@ -24,12 +24,9 @@ struct ControlPointState {
   static constexpr int size = 6;
 };
 
-/// CG coordinates -> control point, eq. (2.25) corrected.
+/// CG coordinates -> control point, eq. (2.25) corrected; c, sn = cos, sin of s.theta.
 template <class S>
-ControlPointState<S> to_control_point(const PvtolState<S>& s, S eps) noexcept {
-  using std::cos;
-  using std::sin;
-  const S c = cos(s.theta), sn = sin(s.theta);
+ControlPointState<S> to_control_point(const PvtolState<S>& s, S eps, S c, S sn) noexcept {
   ControlPointState<S> p;
   p.lambda_x = s.x - eps * sn;               // (2.25)
   p.sigma_x = s.vx - eps * s.omega * c;      // (2.25)
@@ -38,6 +35,14 @@ ControlPointState<S> to_control_point(const PvtolState<S>& s, S eps) noexcept {
   p.theta = s.theta;
   p.omega = s.omega;
   return p;
+}
+
+/// CG coordinates -> control point, eq. (2.25) corrected.
+template <class S>
+ControlPointState<S> to_control_point(const PvtolState<S>& s, S eps) noexcept {
+  using std::cos;
+  using std::sin;
+  return to_control_point(s, eps, S(cos(s.theta)), S(sin(s.theta)));
 }
 
 /// Control point -> CG coordinates (inverse of to_control_point).

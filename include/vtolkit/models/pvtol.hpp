@@ -45,7 +45,10 @@ struct Pvtol {
   State derivative(const State& s, const Input& u) const noexcept {
     using std::cos;
     using std::sin;
-    const S c = cos(s.theta), sn = sin(s.theta);
+    return derivative(s, u, S(cos(s.theta)), S(sin(s.theta)));
+  }
+  /// The same with cos(theta), sin(theta) supplied by a caller that already has them.
+  State derivative(const State& s, const Input& u, S c, S sn) const noexcept {
     const S eps = params.epsilon;
     State d;
     d.x = s.vx;

@@ -72,19 +72,32 @@ struct PvtolClosedLoop {
     for (int i = 0; i < memory_size; ++i) dx[memory_offset + i] = S(0);
   }
 
-  /// Continuous closed-loop right-hand side (Boost.Odeint system signature).
+  /// Continuous closed-loop right-hand side (Boost.Odeint system signature). One sincos of
+  /// theta serves the coordinate change, the controller and the plant.
   void operator()(const State& x, State& dx, S /*t*/) const noexcept {
-    const Output out = control(x);
-    plant_rates(x, dx, {out.u1, out.u2});
+    using std::cos;
+    using std::sin;
+    const PvtolState<S> cg = plant_state(x);
+    const S c = cos(cg.theta), s = sin(cg.theta);
+    const Output out =
+        controller.compute(to_control_point(cg, controller.epsilon, c, s), memory(x), c, s);
+    plant_rates(cg, c, s, dx, {out.u1, out.u2});
     out.memory_rate.write(dx.begin() + memory_offset);
   }
 
  private:
   void plant_rates(const State& x, State& dx, const PvtolInput<S>& u) const noexcept {
+    using std::cos;
+    using std::sin;
+    const PvtolState<S> cg = plant_state(x);
+    plant_rates(cg, cos(cg.theta), sin(cg.theta), dx, u);
+  }
+  void plant_rates(const PvtolState<S>& cg, S c, S s, State& dx,
+                   const PvtolInput<S>& u) const noexcept {
     using std::abs;
-    const PvtolState<S> d = plant.derivative(plant_state(x), u);
+    const PvtolState<S> d = plant.derivative(cg, u, c, s);
     dx[0] = d.x; dx[1] = d.vx; dx[2] = d.y; dx[3] = d.vy; dx[4] = d.theta; dx[5] = d.omega;
-    dx[cost_offset + 0] = mu_norm(control_point(x));
+    dx[cost_offset + 0] = mu_norm(to_control_point(cg, plant.params.epsilon, c, s));
     dx[cost_offset + 1] = abs(u.u1) - plant.params.gravity;
     dx[cost_offset + 2] = abs(u.u2);
   }

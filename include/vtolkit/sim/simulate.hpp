@@ -277,13 +277,14 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
 
   if (o.control_rate <= 0.0) {
     // continuous control: the controller is evaluated inside the right-hand side
+    Output last{};  // output at the last checked state, reused by on_step
     auto check = [&](double t, const State& xc, SimulationReport& r) {
       if (!detail::state_ok(xc, o.divergence_threshold)) {
         r.status = RunStatus::diverged;
         r.t_end = t;
         return false;
       }
-      const Output out = loop.control(xc);
+      const Output& out = last = loop.control(xc);
       if (out.singular) {
         r.status = RunStatus::singular;
         r.t_end = t;
@@ -297,7 +298,7 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
       return true;
     };
     auto sample = [&](double t, const State& xs) { on_sample(t, xs, loop.control(xs)); };
-    auto step = [&](double t, const State& xs) { on_step(t, xs, loop.control(xs)); };
+    auto step = [&](double t, const State& xs) { on_step(t, xs, last); };  // after check(t, xs)
     {
       const Output out0 = loop.control(x);
       if (out0.singular || !std::isfinite(out0.u1) || !std::isfinite(out0.u2)) {
