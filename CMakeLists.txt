@@ -10,6 +10,7 @@ option(VTOLKIT_WERROR "Treat warnings as errors" OFF)
 option(VTOLKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VTOLKIT_BUILD_TESTS "Build the tests" ON)
 option(VTOLKIT_BUILD_BENCH "Build the benchmarks" ON)
+option(VTOLKIT_BUILD_PYTHON "Build the pybind11 module vtolkit" ON)
 
 # Debian's interpreter, named explicitly: the python3 first on PATH may lack numpy/matplotlib.
 set(VTOLKIT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with numpy and matplotlib")
@@ -45,6 +46,9 @@ target_include_directories(vtolkit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vtolkit_app PUBLIC vtolkit_core yaml-cpp PRIVATE vtolkit_warnings)
 set_target_properties(vtolkit_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+target_compile_definitions(vtolkit_app PUBLIC
+  VTOLKIT_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}" VTOLKIT_PYTHON_DEFAULT="${VTOLKIT_PYTHON}")
+
 add_executable(vtolkit apps/vtolkit/main.cpp)
 target_link_libraries(vtolkit PRIVATE vtolkit_app CLI11::CLI11 vtolkit_warnings)
 
@@ -54,6 +58,9 @@ install(TARGETS vtolkit RUNTIME DESTINATION bin)
 if(VTOLKIT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(VTOLKIT_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
 endif()
 if(VTOLKIT_BUILD_BENCH)
   add_subdirectory(bench)
