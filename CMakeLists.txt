@@ -19,10 +19,16 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
 
 add_library(vtolkit_warnings INTERFACE)
 target_compile_options(vtolkit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                   -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports -Wrestrict false positives inside std::string concatenation at -O2/-O3
+  # (GCC bug 105329); they are not in our code.
+  target_compile_options(vtolkit_warnings INTERFACE -Wno-restrict)
+endif()
 if(VTOLKIT_WERROR)
   target_compile_options(vtolkit_warnings INTERFACE -Werror)
 endif()
@@ -43,7 +49,7 @@ target_compile_features(vtolkit_core INTERFACE cxx_std_20)
 file(GLOB VTOLKIT_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
 add_library(vtolkit_app STATIC ${VTOLKIT_SOURCES})
 target_include_directories(vtolkit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(vtolkit_app PUBLIC vtolkit_core yaml-cpp PRIVATE vtolkit_warnings)
+target_link_libraries(vtolkit_app PUBLIC vtolkit_core yaml-cpp TBB::tbb PRIVATE vtolkit_warnings)
 set_target_properties(vtolkit_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 target_compile_definitions(vtolkit_app PUBLIC

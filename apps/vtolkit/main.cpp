@@ -1,15 +1,26 @@
 // vtolkit command-line tool.
 //   vtolkit run SCENARIO.yaml [--set key.path=value]... [-o out.csv] [--summary out.json]
+//   vtolkit mc CAMPAIGN.yaml [--set key=value]... [--output-dir DIR] [--threads N] [--resume]
 //   vtolkit list
 // Exit status: 0 success; 2 bad input (file:line:col: key: message on stderr, nothing written);
-// 3 the simulation ended early (diverged, singular or max_steps: outputs hold the run up to then).
+// 3 the simulation ended early (diverged, singular or max_steps: outputs hold the run up to then);
+// 130 a campaign was interrupted (SIGINT/SIGTERM): finished rows are kept, --resume continues.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+
+#include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "campaign/campaign.hpp"
 #include "io/atomic_file.hpp"
 #include "io/run_output.hpp"
 #include "registry/parameters.hpp"
@@ -43,11 +54,26 @@ void print_summary(const Scenario& s, const RunResult& r, std::ostream& out) {
       << "   roll turns " << fmt(m.turns, 3) << "\n";
 }
 
+/// An output target that cannot be written is bad input. Checked for every target before anything
+/// runs or is written, so that a bad --summary path cannot leave a fresh CSV behind (or the reverse).
+void check_output_target(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw std::runtime_error(path + ": no directory " + dir.string());
+  if (fs::is_directory(target, ec)) throw std::runtime_error(path + ": is a directory");
+  if (access(dir.c_str(), W_OK) != 0)
+    throw std::runtime_error(path + ": directory " + dir.string() + " is not writable");
+}
+
 int cmd_run(const std::string& file, const std::vector<std::string>& sets, const std::string& csv,
             const std::string& summary, bool quiet) {
   std::vector<Override> overrides;
   for (const auto& a : sets) overrides.push_back(parse_override(a));
   const Scenario s = load_scenario_file(file, overrides);
+  for (const std::string* out : {&csv, &summary})
+    if (!out->empty()) check_output_target(*out);
   const RunResult r = run_scenario(s, !csv.empty());
   if (!csv.empty()) write_file_atomically(csv, [&](std::ostream& o) { write_csv(o, r.series); });
   if (!summary.empty())
@@ -59,6 +85,44 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
               << (r.report.message.empty() ? "" : " (" + r.report.message + ")") << "\n";
     return kExitRunFailed;
   }
+  return 0;
+}
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+int cmd_mc(const std::string& file, const std::vector<std::string>& sets, std::string out_dir,
+           unsigned threads, bool resume) {
+  std::vector<Override> overrides;
+  for (const auto& a : sets) overrides.push_back(parse_override(a));
+  const CampaignSpec spec = load_campaign_file(file, overrides);
+  if (out_dir.empty()) out_dir = "out/mc/" + spec.name;
+  CampaignOptions o;
+  o.output_dir = out_dir;
+  o.threads = threads;
+  o.resume = resume;
+  o.progress = isatty(STDERR_FILENO) != 0;
+  o.stop = &g_stop;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const CampaignOutcome r = run_campaign(spec, o);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!r.complete) {
+    std::cerr << file << ": interrupted after " << r.runs_done << " of " << spec.runs
+              << " runs; rows so far are in " << out_dir
+              << "/runs.csv.partial; continue with --resume\n";
+    return 130;
+  }
+  std::cout << spec.name << ": " << spec.runs << " runs x " << spec.controllers.size()
+            << " controllers";
+  if (r.runs_resumed) std::cout << " (" << r.runs_resumed << " resumed)";
+  std::cout << ", results in " << out_dir << "/{runs.csv,summary.json}\n" << r.summary_table;
+  std::cout << std::flush;
+  std::cerr << fmt(r.seconds, 3) << " s";
+  if (r.seconds > 0 && spec.runs > r.runs_resumed)
+    std::cerr << " (" << fmt(double(spec.runs - r.runs_resumed) / r.seconds, 4) << " runs/s)";
+  std::cerr << "\n";
   return 0;
 }
 
@@ -115,6 +179,17 @@ int main(int argc, char** argv) {
   run->add_flag("-q,--quiet", quiet, "do not print the summary");
   auto* list = app.add_subcommand("list", "models, controllers, parts and every parameter");
 
+  std::string campaign_file, out_dir;
+  std::vector<std::string> mc_sets;
+  unsigned threads = 0;
+  bool resume = false;
+  auto* mc = app.add_subcommand("mc", "run a Monte Carlo campaign (paired, parallel, resumable)");
+  mc->add_option("campaign", campaign_file, "campaign YAML file")->required();
+  mc->add_option("--set", mc_sets, "override a campaign value, key.path=value (repeatable)");
+  mc->add_option("--output-dir", out_dir, "where runs.csv and summary.json go (default out/mc/NAME)");
+  mc->add_option("--threads", threads, "worker threads (default: all cores)");
+  mc->add_flag("--resume", resume, "complete an interrupted campaign without re-running finished runs");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -129,6 +204,7 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return cmd_run(file, sets, csv, summary, quiet);
     if (list->parsed()) return cmd_list();
+    if (mc->parsed()) return cmd_mc(campaign_file, mc_sets, out_dir, threads, resume);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;

@@ -23,12 +23,15 @@ struct Entry {
 
 class Parser {
  public:
-  Parser(std::string source, std::set<std::string> overridden)
+  Parser(std::string source, std::vector<Override> overridden)
       : source_(std::move(source)), overridden_(std::move(overridden)) {}
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
                          const std::string& message) const {
-    if (is_overridden(key)) throw ConfigError(kOverrideSource, 1, 1, key, message);
+    if (const Override* o = overriding(key)) {
+      if (o->origin_file.empty()) throw ConfigError(kOverrideSource, 1, 1, key, message);
+      throw ConfigError(o->origin_file, o->origin_line, o->origin_column, key, message);
+    }
     int line = 1, col = 1;
     if (node.IsDefined()) {
       const YAML::Mark m = node.Mark();
@@ -40,10 +43,12 @@ class Parser {
     throw ConfigError(source_, line, col, key, message);
   }
 
-  bool is_overridden(const std::string& key) const {
+  /// The last override that set `key` (or a section containing it), if any.
+  const Override* overriding(const std::string& key) const {
+    const Override* found = nullptr;
     for (const auto& o : overridden_)
-      if (key == o || key.rfind(o + ".", 0) == 0) return true;
-    return false;
+      if (key == o.path || key.rfind(o.path + ".", 0) == 0) found = &o;
+    return found;
   }
 
   /// Flatten a mapping into dotted scalar keys (nested mappings become "a.b").
@@ -170,9 +175,14 @@ class Parser {
 
  private:
   std::string source_;
-  std::set<std::string> overridden_;
+  std::vector<Override> overridden_;
   mutable std::map<std::string, YAML::Node> key_nodes_;
 };
+
+[[noreturn]] void fail_override(const Override& o, const std::string& message) {
+  if (o.origin_file.empty()) throw ConfigError(kOverrideSource, 1, 1, o.path, message);
+  throw ConfigError(o.origin_file, o.origin_line, o.origin_column, o.path, message);
+}
 
 void apply_override(YAML::Node root, const Override& o) {
   std::vector<std::string> parts;
@@ -182,15 +192,14 @@ void apply_override(YAML::Node root, const Override& o) {
   try {
     value = YAML::Load(o.value);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(kOverrideSource, 1, 1, o.path, "value is not valid YAML: " + e.msg);
+    fail_override(o, "value is not valid YAML: " + e.msg);
   }
   // Walk down creating maps; yaml-cpp nodes are handles, so reassignment edits the tree.
   std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     YAML::Node next = chain.back()[parts[i]];
     if (next.IsDefined() && !next.IsMap() && !next.IsNull())
-      throw ConfigError(kOverrideSource, 1, 1, o.path,
-                        "'" + parts[i] + "' is a value, not a section");
+      fail_override(o, "'" + parts[i] + "' is a value, not a section");
     if (!next.IsDefined() || next.IsNull()) {
       chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
       next = chain.back()[parts[i]];
@@ -205,12 +214,8 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
   YAML::Node root = root_in;  // edited in place by overrides (marks of the file are kept)
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(source, 1, 1, "", "a scenario must be a YAML mapping");
-  std::set<std::string> overridden;
-  for (const auto& o : overrides) {
-    apply_override(root, o);
-    overridden.insert(o.path);
-  }
-  Parser P(source, overridden);
+  apply_overrides(root, overrides);
+  Parser P(source, overrides);
   Scenario sc;
   sc.source = source;
 
@@ -333,7 +338,95 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
   return sc;
 }
 
+using NumberSetter = void (*)(Scenario&, double);
+
+struct NumericKey {
+  const char* key;
+  NumberSetter set;
+};
+
+const std::vector<NumericKey>& numeric_keys() {
+  static const std::vector<NumericKey> keys = {
+      {"model.gravity", [](Scenario& s, double v) { s.model.gravity = v; }},
+      {"model.epsilon", [](Scenario& s, double v) { s.model.epsilon = v; }},
+      {"controller.weight_ratio", [](Scenario& s, double v) { s.controller.weight_ratio = v; }},
+      {"controller.gains.c11", [](Scenario& s, double v) { s.controller.c11 = v; }},
+      {"controller.gains.c12", [](Scenario& s, double v) { s.controller.c12 = v; }},
+      {"controller.gains.c21", [](Scenario& s, double v) { s.controller.c21 = v; }},
+      {"controller.gains.c22", [](Scenario& s, double v) { s.controller.c22 = v; }},
+      {"controller.gains.d1", [](Scenario& s, double v) { s.controller.d1 = v; }},
+      {"controller.gains.d2", [](Scenario& s, double v) { s.controller.d2 = v; }},
+      {"controller.epsilon", [](Scenario& s, double v) { s.controller.epsilon = v; }},
+      {"controller.gravity", [](Scenario& s, double v) { s.controller.gravity = v; }},
+      {"controller.b0", [](Scenario& s, double v) { s.controller.b0 = v; }},
+      {"controller.c0", [](Scenario& s, double v) { s.controller.c0 = v; }},
+      {"controller.D1", [](Scenario& s, double v) { s.controller.D1 = v; }},
+      {"controller.D2", [](Scenario& s, double v) { s.controller.D2 = v; }},
+      {"controller.K", [](Scenario& s, double v) { s.controller.K = v; }},
+      {"initial_state.lambda_x", [](Scenario& s, double v) { s.initial_state.values[0] = v; }},
+      {"initial_state.sigma_x", [](Scenario& s, double v) { s.initial_state.values[1] = v; }},
+      {"initial_state.lambda_y", [](Scenario& s, double v) { s.initial_state.values[2] = v; }},
+      {"initial_state.sigma_y", [](Scenario& s, double v) { s.initial_state.values[3] = v; }},
+      {"initial_state.x", [](Scenario& s, double v) { s.initial_state.values[0] = v; }},
+      {"initial_state.vx", [](Scenario& s, double v) { s.initial_state.values[1] = v; }},
+      {"initial_state.y", [](Scenario& s, double v) { s.initial_state.values[2] = v; }},
+      {"initial_state.vy", [](Scenario& s, double v) { s.initial_state.values[3] = v; }},
+      {"initial_state.theta", [](Scenario& s, double v) { s.initial_state.values[4] = v; }},
+      {"initial_state.omega", [](Scenario& s, double v) { s.initial_state.values[5] = v; }},
+  };
+  return keys;
+}
+
+const ParamSpec* spec_of(const std::string& key) {
+  const auto dot = key.find('.');
+  if (dot == std::string::npos) return nullptr;
+  const std::string section = key.substr(0, dot), rest = key.substr(dot + 1);
+  for (const auto& c : component_specs())
+    if (c.section == section)
+      if (const ParamSpec* p = c.find(rest)) return p;
+  return nullptr;
+}
+
 }  // namespace
+
+void apply_overrides(YAML::Node root, const std::vector<Override>& overrides) {
+  for (const auto& o : overrides) apply_override(root, o);
+}
+
+Scenario load_scenario_node(YAML::Node root, const std::string& source,
+                            const std::vector<Override>& overrides) {
+  return parse(root, source, overrides);
+}
+
+bool is_numeric_scenario_key(const std::string& key) {
+  for (const auto& k : numeric_keys())
+    if (key == k.key) return true;
+  return false;
+}
+
+std::string set_scenario_number(Scenario& s, const std::string& key, double value) {
+  for (const auto& k : numeric_keys()) {
+    if (key != k.key) continue;
+    if (!std::isfinite(value)) return "sampled value is not finite";
+    if (const ParamSpec* p = spec_of(key)) {
+      const bool below = p->min_exclusive ? !(value > p->min) : !(value >= p->min);
+      if (below || value > p->max) {
+        std::ostringstream o;
+        o << "sampled value " << value << " is outside the range of " << key;
+        return o.str();
+      }
+    }
+    const bool cg_key = key == "initial_state.x" || key == "initial_state.vx" ||
+                        key == "initial_state.y" || key == "initial_state.vy";
+    const bool cp_key = key.rfind("initial_state.lambda", 0) == 0 ||
+                        key.rfind("initial_state.sigma", 0) == 0;
+    if (cg_key) s.initial_state.coordinates = Coordinates::centre_of_gravity;
+    if (cp_key) s.initial_state.coordinates = Coordinates::control_point;
+    k.set(s, value);
+    return {};
+  }
+  return "not a numeric scenario key";
+}
 
 Override parse_override(const std::string& argument) {
   const auto eq = argument.find('=');

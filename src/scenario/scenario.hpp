@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "scenario/config_error.hpp"
 #include "vtolkit/sim/simulate.hpp"
 
@@ -56,17 +58,36 @@ struct Scenario {
   std::string resolved_yaml;  ///< the scenario after overrides, as YAML (for summaries)
 };
 
-/// One `--set key.path=value` override (value parsed as YAML).
+/// One `--set key.path=value` override (value parsed as YAML). An override that comes from a
+/// file (a campaign's controller block, say) carries its origin so that errors point there.
 struct Override {
   std::string path;
   std::string value;
+  std::string origin_file{};  ///< empty: the command line
+  int origin_line = 1, origin_column = 1;
 };
 
 /// Parse "key.path=value"; throws ConfigError naming the argument if malformed.
 Override parse_override(const std::string& argument);
 
+/// Apply overrides (in order) to a YAML tree, creating sections as needed. Throws ConfigError.
+void apply_overrides(YAML::Node root, const std::vector<Override>& overrides);
+
+/// Validate a scenario given as a YAML mapping node (marks give the error positions in `source`).
+/// The node is edited in place by the overrides.
+Scenario load_scenario_node(YAML::Node root, const std::string& source,
+                            const std::vector<Override>& overrides = {});
+
 /// Load and validate a scenario file, applying overrides in order. Throws ConfigError.
 Scenario load_scenario_file(const std::string& path, const std::vector<Override>& overrides = {});
+
+/// Set one numeric scenario key (e.g. "initial_state.lambda_x", "model.epsilon",
+/// "controller.gains.c11") on a validated scenario, as campaign sampling does. Returns an empty
+/// string on success, else what is wrong (unknown or non-numeric key, value out of range).
+std::string set_scenario_number(Scenario& s, const std::string& key, double value);
+
+/// Whether `key` names a numeric scenario key that set_scenario_number accepts.
+bool is_numeric_scenario_key(const std::string& key);
 
 /// Same, from YAML text; `source` names it in error messages.
 Scenario load_scenario_text(const std::string& yaml, const std::string& source,

@@ -1,0 +1,79 @@
+// Monte Carlo campaigns: the scenario path run N times on sampled initial states and parameters,
+// for several controllers on the *same* samples (paired comparison), in parallel, streamed to
+// disk, interruptible and resumable, with bit-identical results for any thread count.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scenario/scenario.hpp"
+
+namespace vtolkit::app {
+
+/// How one sampler assigns scenario keys for run i.
+struct SamplerSpec {
+  enum class Kind { thesis_3_64, uniform, normal, list, states } kind = Kind::uniform;
+  std::string key;                   ///< uniform / normal / list: the numeric scenario key
+  double low = 0, high = 1;          ///< uniform
+  double mean = 0, std = 1;          ///< normal
+  std::vector<double> values;        ///< list
+  /// states: explicit initial states, each a map key -> value (unset entries 0)
+  std::vector<std::vector<std::pair<std::string, double>>> states;
+  // thesis-3.64: |lambda| <= position_radius, |sigma| <= velocity_radius, |theta| <= theta_max,
+  // |omega| <= omega_max; reading "area" (uniform over the discs' area: r = R sqrt(u)) or
+  // "radius-angle" (uniform in radius and in angle: r = R u).
+  bool area_reading = true;
+  double position_radius = 1, velocity_radius = 1, theta_max = 3.141592653589793, omega_max = 1;
+  /// The scenario keys this sampler sets (in column order of runs.csv).
+  std::vector<std::string> keys() const;
+};
+
+struct ControllerVariant {
+  std::string label;
+  Scenario scenario;  ///< the template with this controller block and the common `set` applied
+};
+
+struct CampaignSpec {
+  std::string source;            ///< campaign file
+  std::string name, description;
+  std::vector<ControllerVariant> controllers;
+  std::vector<SamplerSpec> sampling;
+  std::uint64_t runs = 0;
+  std::uint64_t seed = 0;
+  std::vector<std::string> metrics;  ///< summarised metrics (runs.csv always holds all)
+  std::string fingerprint;           ///< resolved description; --resume requires it unchanged
+  std::vector<std::string> sampled_keys() const;
+};
+
+/// Load and validate a campaign file; errors are ConfigError (file:line:col: key: message).
+CampaignSpec load_campaign_file(const std::string& path, const std::vector<Override>& overrides = {});
+
+/// Every metric name a run reports, in runs.csv order.
+const std::vector<std::string>& campaign_metric_names();
+
+struct CampaignOptions {
+  std::string output_dir;
+  unsigned threads = 0;      ///< 0: all hardware threads
+  bool resume = false;
+  bool progress = false;     ///< progress bar on stderr
+  std::size_t batch = 64;    ///< rows buffered between flushes
+  const std::atomic<bool>* stop = nullptr;  ///< set asynchronously to interrupt
+  std::uint64_t stop_after = 0;             ///< testing: interrupt after this many runs (0: never)
+};
+
+struct CampaignOutcome {
+  bool complete = false;           ///< all runs done and summary written
+  std::uint64_t runs_done = 0;     ///< runs (all controllers) in runs.csv
+  std::uint64_t runs_resumed = 0;  ///< of which were already there when resuming
+  double seconds = 0;
+  std::string summary_table;       ///< the printed table (complete campaigns)
+};
+
+/// Run (or resume) a campaign into options.output_dir: campaign.yaml (the resolved spec),
+/// runs.csv (runs.csv.partial while incomplete) and summary.json. Throws ConfigError for bad
+/// input (e.g. --resume on a different campaign) and std::runtime_error for I/O failure.
+CampaignOutcome run_campaign(const CampaignSpec& spec, const CampaignOptions& options);
+
+}  // namespace vtolkit::app
