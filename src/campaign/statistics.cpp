@@ -378,16 +378,18 @@ SummaryResult summarize_runs(const SummaryRequest& rq) {
       tab << line;
     }
   nlohmann::json pj = nlohmann::json::array();
+  std::ostringstream pair_table, table_pairs;  // the printed table shows pairs with the first
   for (std::size_t a = 0; a < nc; ++a)
     for (std::size_t b = a + 1; b < nc; ++b) {
       nlohmann::json one;
       one["a"] = rq.controllers[a];
       one["b"] = rq.controllers[b];
-      tab << "\n" << rq.controllers[b] << " vs " << rq.controllers[a]
-          << " (paired; b wins = lower cost):\n";
+      std::ostringstream& out_pair = pair_table;
+      out_pair << "\n" << rq.controllers[b] << " vs " << rq.controllers[a]
+               << " (paired; b wins = lower cost):\n";
       std::snprintf(line, sizeof line, "%-14s %8s %-18s %10s %12s %-24s %6s %8s\n", "metric", "b wins",
                     "  95% CI", "sign p", "mean diff", "  95% CI", "n", "excluded");
-      tab << line;
+      out_pair << line;
       for (std::size_t m = 0; m < nm; ++m) {
         const PairStats& p = pairs[(a * nc + b) * nm + m];
         double lo, hi;
@@ -412,11 +414,15 @@ SummaryResult summarize_runs(const SummaryRequest& rq) {
                       fmt(100 * lo, 3).c_str(), fmt(100 * hi, 3).c_str(), fmt(pv, 2).c_str(),
                       fmt(p.diff.mean).c_str(), fmt(p.diff.mean - half).c_str(),
                       fmt(p.diff.mean + half).c_str(), p.n, p.excluded);
-        tab << line;
+        out_pair << line;
       }
       pj.push_back(one);
+      if (a == 0) table_pairs << pair_table.str();
+      pair_table.str("");
     }
   j["pairs"] = pj;
+  tab << table_pairs.str();
+  if (nc > 2) tab << "\n(pairs not involving " << rq.controllers[0] << " are in summary.json)\n";
   return {j.dump(2), tab.str()};
 }
 

@@ -112,8 +112,9 @@ std::vector<ComponentSpec> build() {
         nonnegative("K", "50", "-", "dynamic: deflection gain of h2 (4.45)"),
         choice("repulsion", "thesis", {"thesis", "inverse"},
                "dynamic: f(s) = 1/s + s/(c0 g)^2 - 2/(c0 g) (4.44) | 1/s - 1/(c0 g)"),
-        choice("deflection", "thesis", {"thesis", "none"},
-               "dynamic: h2 of (4.45) | h2 = 0 (radial repulsion only)"),
+        choice("deflection", "thesis", {"thesis", "thesis-raw", "none"},
+               "dynamic: h2 of (4.45), sliding (Filippov) where its switching surface attracts | "
+               "(4.45) with the literal sign() (chatters there) | h2 = 0 (radial repulsion only)"),
         positive("gains.c11", "1.0", "1/s^2", "horizontal position gain (3.17)"),
         positive("gains.c12", "2.0", "1/s", "horizontal velocity gain (3.17)"),
         positive("gains.c21", "1.0", "1/s^2", "vertical position gain (3.17)"),

@@ -50,7 +50,9 @@ AnyVirtualControl<double> make_virtual_control(const ControllerConfig& c, double
     p.D2 = c.D2;
     p.K = c.K;
     p.repulsion = c.repulsion == "inverse" ? RepulsionProfile::inverse : RepulsionProfile::thesis;
-    p.deflection = c.deflection == "none" ? DeflectionProfile::none : DeflectionProfile::thesis;
+    p.deflection = c.deflection == "none"         ? DeflectionProfile::none
+                   : c.deflection == "thesis-raw" ? DeflectionProfile::thesis_raw
+                                                  : DeflectionProfile::thesis;
     v.part = p;
   } else {
     throw std::invalid_argument("unknown virtual control " + c.virtual_control);

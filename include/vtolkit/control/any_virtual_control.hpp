@@ -31,9 +31,10 @@ struct AnyVirtualControl {
     return std::visit(
         [&](const auto& p) { return p.accel(lambda, sigma, a, a_dot, v, v_dot, sub(p, m)); }, part);
   }
-  Memory memory_rate(const Vec2<S>& v, const Vec2<S>& v_dot, const Memory& m) const noexcept {
+  Memory memory_rate(const Vec2<S>& a, const Vec2<S>& a_dot, const Vec2<S>& v,
+                     const Vec2<S>& v_dot, const Memory& m) const noexcept {
     if (const auto* d = std::get_if<DynamicVirtualControl<S>>(&part))
-      return d->memory_rate(v, v_dot, m);
+      return d->memory_rate(a, a_dot, v, v_dot, m);
     return {};
   }
   /// Switching functions of the part (+1 where it has none).
@@ -41,6 +42,7 @@ struct AnyVirtualControl {
     if (const auto* d = std::get_if<DynamicVirtualControl<S>>(&part)) return d->switching(v, v_dot);
     return {S(1), S(1)};
   }
+  static constexpr bool has_switching = true;
   const DynamicVirtualControl<S>* dynamic() const noexcept {
     return std::get_if<DynamicVirtualControl<S>>(&part);
   }

@@ -134,7 +134,7 @@ struct CascadeController {
     out.u2 = roll.u2;
     out.singular = k.singular;
     out.memory_rate.k2_ref = k.k2_dot;
-    out.memory_rate.virtual_control = virtual_control.memory_rate(a_d, a_d_dot, vm);
+    out.memory_rate.virtual_control = virtual_control.memory_rate(a, a_dot, a_d, a_d_dot, vm);
 
     d.k1 = k.k1;
     d.k1_dot = k.k1_dot;

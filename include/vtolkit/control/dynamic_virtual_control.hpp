@@ -16,11 +16,21 @@
 // Degenerate points, decided deliberately:
 //  - a_d_bar' = 0: the direction v is undefined; h2 = 0 there (the storage-function argument
 //    (4.25)-(4.28) only needs h2 . a_d_bar' = 0, which then holds trivially).
-//  - the switching surface (a_d_bar - g_vec) . J a_d_bar' = 0 (a head-on approach): sign(0) = 0,
-//    so h2 = 0 and only the radial h1 acts; h1 alone still keeps a_d_bar off g_vec (Prop. 4.3.1).
-//    Off the surface h2 pushes a_d_bar further to the side it is on, so the surface repels and is
-//    crossed only at isolated instants: no sliding motion. The simulator locates these crossings
-//    (and the c0 g circle) as events, because F jumps there and so does u2.
+//  - the switching surface s = (a_d_bar - g_vec) . J v = 0, i.e. a_d_bar moving straight towards
+//    or away from g_vec. sign(0) = 0 there, so h2 = 0 and only the radial h1 acts; h1 alone
+//    still keeps a_d_bar off g_vec (Prop. 4.3.1).
+//    While a_d_bar *approaches* g_vec (e . v < 0) the surface repels: h2 turns the motion further
+//    to the side it is already on, so the surface is crossed only at isolated instants. The
+//    simulator locates those crossings (and the c0 g circle) as events, because F jumps there.
+//    While a_d_bar *recedes* (e . v > 0) the surface attracts from both sides: the literal
+//    sign() then chatters (a sliding mode), and an explicit integrator resolves every switch -
+//    millions of steps (measured: 10^7 steps without finishing a 20 s run of the weighted law).
+//    DeflectionProfile::thesis therefore replaces sign() on the receding side by its Filippov
+//    value: with q = d/dt s computed without h2, the equivalent value s_eq = q / (K f e.v_hat)
+//    keeps s' = 0, and  sign -> clamp(s_eq + k_s s |v| / (K f e.v_hat), -1, 1)  makes
+//    s' = -k_s s inside the band where the clamp is inactive and equals sign(s) outside it.
+//    The motion then slides along the surface (as the Filippov solution of (4.45) does) instead
+//    of chattering. `thesis-raw` keeps the literal sign() for comparison.
 #pragma once
 
 #include <array>
@@ -37,8 +47,9 @@ enum class RepulsionProfile {
 };
 /// Direction term h2 of (4.23).
 enum class DeflectionProfile {
-  thesis,  ///< (4.45) with gain K
-  none,    ///< h2 = 0: purely radial repulsion
+  thesis,      ///< (4.45) with gain K; Filippov sliding where the switching surface attracts
+  thesis_raw,  ///< (4.45) literally (sign() everywhere; chatters where the surface attracts)
+  none,        ///< h2 = 0: purely radial repulsion
 };
 
 template <class S>
@@ -79,6 +90,7 @@ struct DynamicVirtualControl {
   S D1 = S(100);     ///< [1/s^2]
   S D2 = S(20);      ///< [1/s]
   S K = S(50);       ///< deflection gain of (4.45)
+  S sliding_rate = S(1000);  ///< k_s [1/s]: convergence to the sliding surface (thesis profile)
   RepulsionProfile repulsion = RepulsionProfile::thesis;
   DeflectionProfile deflection = DeflectionProfile::thesis;
 
@@ -91,18 +103,22 @@ struct DynamicVirtualControl {
   }
   Vec2<S> accel(const Vec2<S>&, const Vec2<S>&, const Vec2<S>& a, const Vec2<S>& a_dot,
                 const Vec2<S>& value, const Vec2<S>& rate, const Memory& m) const noexcept {
-    return gains.apply(a, a_dot) + delta_ddot(value, rate, m);
+    const Vec2<S> plain = gains.apply(a, a_dot);  // a_d'' (4.10)
+    return plain + delta_ddot(plain, value, rate, m);
   }
-  Memory memory_rate(const Vec2<S>& value, const Vec2<S>& rate, const Memory& m) const noexcept {
+  Memory memory_rate(const Vec2<S>& a, const Vec2<S>& a_dot, const Vec2<S>& value,
+                     const Vec2<S>& rate, const Memory& m) const noexcept {
     Memory r;
     r.delta = m.delta_dot;
-    r.delta_dot = delta_ddot(value, rate, m);
+    r.delta_dot = delta_ddot(gains.apply(a, a_dot), value, rate, m);
     return r;
   }
 
-  /// delta'' of (4.22).
-  Vec2<S> delta_ddot(const Vec2<S>& value, const Vec2<S>& rate, const Memory& m) const noexcept {
-    return -D1 * m.delta - D2 * m.delta_dot + force(value, rate);  // (4.22)
+  /// delta'' of (4.22); `plain_accel` is a_d'' of (4.10) (needed by the sliding value of h2).
+  Vec2<S> delta_ddot(const Vec2<S>& plain_accel, const Vec2<S>& value, const Vec2<S>& rate,
+                     const Memory& m) const noexcept {
+    const Vec2<S> linear = -D1 * m.delta - D2 * m.delta_dot;
+    return linear + force(value, rate, plain_accel + linear);  // (4.22)
   }
 
   /// f of (4.23): (4.44) or the inverse profile.
@@ -112,32 +128,54 @@ struct DynamicVirtualControl {
     return S(1) / s + s / (r * r) - S(2) / r;  // (4.44)
   }
 
-  /// F of (4.23).
-  Vec2<S> force(const Vec2<S>& value, const Vec2<S>& rate) const noexcept {
+  /// F of (4.23). `smooth_accel` = a_d'' - D1 delta - D2 delta' (the part of a_d_bar'' without F),
+  /// used only for the Filippov value of the deflection sign on the receding side.
+  Vec2<S> force(const Vec2<S>& value, const Vec2<S>& rate,
+                const Vec2<S>& smooth_accel = Vec2<S>::Zero()) const noexcept {
     using std::sqrt;
     const Vec2<S> e(value.x(), value.y() + gravity);  // a_d_bar - g_vec
     const S n = sqrt(e.x() * e.x() + e.y() * e.y());
     if (!(n < c0 * gravity)) return Vec2<S>::Zero();  // (4.23), outside the region
-    Vec2<S> h = e / n;                                 // h1
-    if (deflection == DeflectionProfile::thesis) {
+    const S f = magnitude(n);
+    const Vec2<S> h1 = e / n;
+    Vec2<S> h = h1;
+    if (deflection != DeflectionProfile::none) {
       const S vn = sqrt(rate.x() * rate.x() + rate.y() * rate.y());
       if (vn > S(0)) {
-        const Vec2<S> jv(rate.y() / vn, -rate.x() / vn);  // J v, unit
-        const S side = e.dot(jv);
-        if (side > S(0)) h += K * jv;                     // (4.45), sign = +1
-        else if (side < S(0)) h -= K * jv;                // sign = -1; sign(0) = 0
+        const Vec2<S> v_hat = rate / vn;
+        const Vec2<S> jv(v_hat.y(), -v_hat.x());  // J v_hat, unit
+        const S side = e.dot(jv);                 // switching function s
+        S sgn = side > S(0) ? S(1) : (side < S(0) ? S(-1) : S(0));  // (4.45)
+        const S radial = e.dot(v_hat);
+        const S kf = K * f;
+        if (deflection == DeflectionProfile::thesis && radial > S(0) && kf > S(0)) {
+          // receding: the surface attracts; Filippov value plus convergence (see the header)
+          const Vec2<S> w = smooth_accel + f * h1;
+          const Vec2<S> w_perp = w - v_hat * v_hat.dot(w);
+          const S q = e.x() * w_perp.y() - e.y() * w_perp.x();  // e . J w_perp
+          const S den = radial * kf;
+          S s_cont = q / den + sliding_rate * side * vn / den;
+          if (s_cont > S(1)) s_cont = S(1);
+          if (s_cont < S(-1)) s_cont = S(-1);
+          sgn = s_cont;
+        }
+        h += K * sgn * jv;  // (4.45)
       }
     }
-    return h * magnitude(n);  // (4.23)
+    return h * f;  // (4.23)
   }
 
   /// Switching functions whose sign changes are discontinuities of F (for event location):
-  /// the c0 g circle and the h2 sign surface.
+  /// the c0 g circle and the h2 sign surface (where it is a discontinuity: always for the raw
+  /// profile, only while approaching for the thesis profile; +1 where it is not).
   std::array<S, 2> switching(const Vec2<S>& value, const Vec2<S>& rate) const noexcept {
     using std::sqrt;
     const Vec2<S> e(value.x(), value.y() + gravity);
     const S n = sqrt(e.x() * e.x() + e.y() * e.y());
-    return {n - c0 * gravity, e.x() * rate.y() - e.y() * rate.x()};  // e . (J a_d_bar')
+    S side = e.x() * rate.y() - e.y() * rate.x();  // e . (J a_d_bar')
+    if (deflection == DeflectionProfile::none) side = S(1);
+    if (deflection == DeflectionProfile::thesis && e.dot(rate) > S(0)) side = S(1);
+    return {n - c0 * gravity, side};
   }
 };
 

@@ -26,7 +26,10 @@ struct PlainVirtualControl {
                 const Memory&) const noexcept {
     return gains.apply(a, a_dot);  // (4.10)
   }
-  Memory memory_rate(const Vec2<S>&, const Vec2<S>&, const Memory&) const noexcept { return {}; }
+  Memory memory_rate(const Vec2<S>&, const Vec2<S>&, const Vec2<S>&, const Vec2<S>&,
+                     const Memory&) const noexcept {
+    return {};
+  }
 };
 
 }  // namespace vtolkit

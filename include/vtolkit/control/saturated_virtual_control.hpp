@@ -41,7 +41,10 @@ struct SaturatedVirtualControl {
     const SaturationJet<S> j = saturation_jet(saturation, v.y());
     return Vec2<S>(v_ddot.x(), b0 * (j.d2 * v_dot.y() * v_dot.y() + j.d1 * v_ddot.y()));
   }
-  Memory memory_rate(const Vec2<S>&, const Vec2<S>&, const Memory&) const noexcept { return {}; }
+  Memory memory_rate(const Vec2<S>&, const Vec2<S>&, const Vec2<S>&, const Vec2<S>&,
+                     const Memory&) const noexcept {
+    return {};
+  }
 };
 
 }  // namespace vtolkit
