@@ -10,9 +10,6 @@
 
 #include <atomic>
 #include <csignal>
-
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
