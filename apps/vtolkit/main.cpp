@@ -1,6 +1,7 @@
 // vtolkit command-line tool.
 //   vtolkit run SCENARIO.yaml [--set key.path=value]... [-o out.csv] [--summary out.json]
 //   vtolkit mc CAMPAIGN.yaml [--set key=value]... [--output-dir DIR] [--threads N] [--resume]
+//   vtolkit reproduce NAME [--output-dir DIR] [--plot] [--threads N]
 //   vtolkit list
 // Exit status: 0 success; 2 bad input (file:line:col: key: message on stderr, nothing written);
 // 3 the simulation ended early (diverged, singular or max_steps: outputs hold the run up to then);
@@ -22,6 +23,7 @@
 #include "io/run_output.hpp"
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
+#include "reproduce/reproduce.hpp"
 
 namespace {
 
@@ -123,6 +125,18 @@ int cmd_mc(const std::string& file, const std::vector<std::string>& sets, std::s
   return 0;
 }
 
+int cmd_reproduce(const std::string& name, const std::string& out_dir, bool plot,
+                  unsigned threads) {
+  ReproduceOptions o;
+  o.output_dir = out_dir;
+  o.plot = plot;
+  o.threads = threads;
+  const ReproduceResult r = reproduce(name, o);
+  std::cout << r.report;
+  std::cout << "wrote " << r.files.size() << " files under " << r.output_dir << "\n";
+  return 0;
+}
+
 int cmd_list() {
   std::string section;
   for (const auto& c : component_specs()) {
@@ -180,6 +194,17 @@ int main(int argc, char** argv) {
   std::vector<std::string> mc_sets;
   unsigned threads = 0;
   bool resume = false;
+  std::string repro_name, repro_dir;
+  bool repro_plot = false;
+  unsigned repro_threads = 0;
+  std::string repro_help = "reproduce a thesis figure or table:";
+  for (const auto& r : reproductions()) repro_help += "\n  " + r.name + ": " + r.thesis;
+  auto* rep = app.add_subcommand("reproduce", repro_help);
+  rep->add_option("name", repro_name, "which reproduction")->required();
+  rep->add_option("--output-dir", repro_dir, "where the files go (default out/reproduce/NAME)");
+  rep->add_flag("--plot", repro_plot, "also write the PNG figures (Debian python3 + matplotlib)");
+  rep->add_option("--threads", repro_threads, "worker threads for campaigns (default: all)");
+
   auto* mc = app.add_subcommand("mc", "run a Monte Carlo campaign (paired, parallel, resumable)");
   mc->add_option("campaign", campaign_file, "campaign YAML file")->required();
   mc->add_option("--set", mc_sets, "override a campaign value, key.path=value (repeatable)");
@@ -202,6 +227,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return cmd_run(file, sets, csv, summary, quiet);
     if (list->parsed()) return cmd_list();
     if (mc->parsed()) return cmd_mc(campaign_file, mc_sets, out_dir, threads, resume);
+    if (rep->parsed()) return cmd_reproduce(repro_name, repro_dir, repro_plot, repro_threads);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;

@@ -1,6 +1,6 @@
 name: chapter4_random
 description: >
-  Chapter 4 comparison on 200 initial states drawn from the set (3.64) (area reading):
+  Chapter 4 comparison on 200 initial states drawn from the set (3.64) (radius-angle reading):
   virtual controls A (plain), B (saturated), C (dynamic) x thrust laws, paired.
 scenario: fig4_2.yaml
 set:
@@ -21,5 +21,5 @@ controllers:
 runs: 200
 seed: 4
 sampling:
-  - {type: thesis-3.64, reading: area}
+  - {type: thesis-3.64, reading: radius-angle}
 metrics: [cost_mu, peak_abs_u2, cost_u2, cost_u1, settle_time]

@@ -15,7 +15,9 @@ runs: 1000
 seed: 2007
 sampling:
   # (3.64): |lambda(0)| <= 1, |sigma(0)| <= 1, |theta(0)| <= pi, |omega(0)| <= 1.
-  # reading: area = uniform over the discs (the literal "uniform over the set");
-  #          radius-angle = uniform in radius and in angle (denser near the origin).
-  - {type: thesis-3.64, reading: area}
+  # reading: radius-angle = uniform in radius and in angle (denser near the origin): the default,
+  #          because it reproduces the thesis's table (README, "Table 3.1");
+  #          area = uniform over the discs' area (the literal "uniform over the set").
+  # `vtolkit reproduce table-3.1` runs both.
+  - {type: thesis-3.64, reading: radius-angle}
 metrics: [cost_mu, cost_u1, cost_u2, cost_total, peak_abs_u2, settle_time]

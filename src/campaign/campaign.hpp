@@ -22,9 +22,9 @@ struct SamplerSpec {
   /// states: explicit initial states, each a map key -> value (unset entries 0)
   std::vector<std::vector<std::pair<std::string, double>>> states;
   // thesis-3.64: |lambda| <= position_radius, |sigma| <= velocity_radius, |theta| <= theta_max,
-  // |omega| <= omega_max; reading "area" (uniform over the discs' area: r = R sqrt(u)) or
-  // "radius-angle" (uniform in radius and in angle: r = R u).
-  bool area_reading = true;
+  // |omega| <= omega_max; reading "radius-angle" (uniform in radius and in angle: r = R u; the
+  // default, as it reproduces Table 3.1) or "area" (uniform over the discs: r = R sqrt(u)).
+  bool area_reading = false;
   double position_radius = 1, velocity_radius = 1, theta_max = 3.141592653589793, omega_max = 1;
   /// The scenario keys this sampler sets (in column order of runs.csv).
   std::vector<std::string> keys() const;

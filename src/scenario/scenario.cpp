@@ -195,16 +195,34 @@ void apply_override(YAML::Node root, const Override& o) {
     fail_override(o, "value is not valid YAML: " + e.msg);
   }
   // Walk down creating maps; yaml-cpp nodes are handles, so reassignment edits the tree.
+  // A numeric part indexes an existing sequence (e.g. sampling.0.reading in a campaign).
+  auto is_index = [](const std::string& p) {
+    return !p.empty() && p.find_first_not_of("0123456789") == std::string::npos;
+  };
   std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = chain.back()[parts[i]];
-    if (next.IsDefined() && !next.IsMap() && !next.IsNull())
+    YAML::Node cur = chain.back();
+    if (cur.IsSequence()) {
+      if (!is_index(parts[i]) || std::stoul(parts[i]) >= cur.size())
+        fail_override(o, "'" + parts[i] + "' is not an index of the list here (0.." +
+                             std::to_string(cur.size() ? cur.size() - 1 : 0) + ")");
+      chain.push_back(cur[std::stoul(parts[i])]);
+      continue;
+    }
+    YAML::Node next = cur[parts[i]];
+    if (next.IsDefined() && !next.IsMap() && !next.IsNull() && !next.IsSequence())
       fail_override(o, "'" + parts[i] + "' is a value, not a section");
     if (!next.IsDefined() || next.IsNull()) {
-      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
-      next = chain.back()[parts[i]];
+      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = cur[parts[i]];
     }
     chain.push_back(next);
+  }
+  if (chain.back().IsSequence()) {
+    if (!is_index(parts.back()) || std::stoul(parts.back()) >= chain.back().size())
+      fail_override(o, "'" + parts.back() + "' is not an index of the list here");
+    chain.back()[std::stoul(parts.back())] = value;
+    return;
   }
   chain.back()[parts.back()] = value;
 }

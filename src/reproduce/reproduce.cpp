@@ -1,0 +1,348 @@
+#include "reproduce/reproduce.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "campaign/campaign.hpp"
+#include "io/atomic_file.hpp"
+#include "io/run_output.hpp"
+#include "registry/registry.hpp"
+
+#ifndef VTOLKIT_SOURCE_DIR_DEFAULT
+#define VTOLKIT_SOURCE_DIR_DEFAULT "."
+#endif
+#ifndef VTOLKIT_PYTHON_DEFAULT
+#define VTOLKIT_PYTHON_DEFAULT "/usr/bin/python3"
+#endif
+
+namespace vtolkit::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Variant {
+  std::string label;
+  std::vector<std::pair<std::string, std::string>> set;  ///< key, value
+};
+
+struct FigureReproduction {
+  ReproductionInfo info;
+  std::string scenario;            ///< under scenarios/thesis
+  std::vector<Variant> variants;
+  std::string plot;                ///< plot kind for scripts/plot_reproduction.py
+};
+
+const std::vector<FigureReproduction>& figures() {
+  static const std::vector<FigureReproduction> f = {
+      {{"fig3.4", "Fig. 3.4: response from lambda(0) = (1, -1), upright, at rest", "fig3_4.yaml"},
+       "fig3_4.yaml",
+       {{"conventional", {{"controller.thrust_law", "conventional"}}},
+        {"modified-nonnegative", {{"controller.thrust_law", "modified-nonnegative"}}}},
+       "time"},
+      {{"fig3.5", "Fig. 3.5: response from lambda(0) = (1, 1), upright, at rest", "fig3_5.yaml"},
+       "fig3_5.yaml",
+       {{"conventional", {{"controller.thrust_law", "conventional"}}},
+        {"modified-nonnegative", {{"controller.thrust_law", "modified-nonnegative"}}}},
+       "time"},
+      {{"fig3.6", "Fig. 3.6: inverted vehicle at rest, lambda(0) = (0, -1)", "fig3_6.yaml"},
+       "fig3_6.yaml",
+       {{"conventional", {{"controller.thrust_law", "conventional"}}},
+        {"modified-nonnegative", {{"controller.thrust_law", "modified-nonnegative"}}}},
+       "time"},
+      {{"fig3.8",
+        "Fig. 3.8: unit horizontal displacement, weighted law with wx^2/wy^2 = 0, 1 and a third "
+        "value lost from the legend (16 here)",
+        "fig3_8.yaml"},
+       "fig3_8.yaml",
+       {{"ratio-0", {{"controller.weight_ratio", "0"}}},
+        {"ratio-1", {{"controller.weight_ratio", "1"}}},
+        {"ratio-16", {{"controller.weight_ratio", "16"}}}},
+       "time"},
+      {{"fig4.2",
+        "Figs 4.2-4.6: lambda(0) = (-1.285, 1.285); controllers A (singular), B (saturated), "
+        "C (added dynamics), conventional thrust",
+        "fig4_2.yaml"},
+       "fig4_2.yaml",
+       {{"A-plain", {{"controller.virtual_control", "plain"}}},
+        {"B-saturated", {{"controller.virtual_control", "saturated"}}},
+        {"C-dynamic", {{"controller.virtual_control", "dynamic"}}}},
+       "chapter4"},
+  };
+  return f;
+}
+
+struct CampaignReproduction {
+  ReproductionInfo info;
+};
+
+const std::vector<ReproductionInfo>& campaign_infos() {
+  static const std::vector<ReproductionInfo> c = {
+      {"table-3.1",
+       "Table 3.1: 10^3 initial states from (3.64), conventional vs modified non-negative; "
+       "both readings of 'uniform over the set'",
+       "table3_1.yaml"},
+      {"chapter4",
+       "Section 4.3.3: A, B, C x thrust laws on initial states aimed at the singularity and on "
+       "the set (3.64)",
+       "chapter4_aimed.yaml, chapter4_random.yaml"},
+  };
+  return c;
+}
+
+std::string fmt(double v, int prec = 4) {
+  if (!std::isfinite(v)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", prec, v);
+  return b;
+}
+
+/// Run the plot script; throws with its output on failure.
+void run_plot(const ReproduceOptions& o, const std::string& kind, const std::string& png,
+              const std::vector<std::string>& inputs) {
+  const std::string script = (fs::path(o.source_dir) / "scripts" / "plot_reproduction.py").string();
+  std::string cmd = "'" + o.python + "' '" + script + "' " + kind + " '" + png + "'";
+  for (const auto& in : inputs) cmd += " '" + in + "'";
+  cmd += " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) throw std::runtime_error("cannot run " + o.python);
+  std::string output;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) output += buf;
+  const int status = pclose(p);
+  if (status != 0) throw std::runtime_error("plot failed (" + cmd + "):\n" + output);
+}
+
+ReproduceResult reproduce_figure(const FigureReproduction& fr, const ReproduceOptions& o) {
+  ReproduceResult res;
+  res.output_dir = o.output_dir;
+  fs::create_directories(o.output_dir);
+  const std::string scenario = (fs::path(o.source_dir) / "scenarios" / "thesis" / fr.scenario).string();
+  std::vector<std::pair<std::string, RunResult>> runs;
+  std::vector<std::string> plot_inputs;
+  for (const auto& v : fr.variants) {
+    std::vector<Override> ov;
+    for (const auto& [k, val] : v.set) ov.push_back({k, val});
+    const Scenario s = load_scenario_file(scenario, ov);
+    RunResult r = run_scenario(s, true);
+    const std::string stem = (fs::path(o.output_dir) / (fr.info.name + "_" + v.label)).string();
+    write_file_atomically(stem + ".csv", [&](std::ostream& out) { write_csv(out, r.series); });
+    write_file_atomically(stem + ".json", [&](std::ostream& out) { out << summary_json(s, r); });
+    res.files.push_back(stem + ".csv");
+    res.files.push_back(stem + ".json");
+    plot_inputs.push_back(stem + ".csv:" + v.label);
+    runs.emplace_back(v.label, std::move(r));
+  }
+  std::ostringstream t;
+  t << fr.info.thesis << "\n(" << fr.scenario << ", " << fr.variants.size() << " variants)\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-22s", "");
+  t << line;
+  for (const auto& [label, r] : runs) {
+    std::snprintf(line, sizeof line, "%22s", label.c_str());
+    t << line;
+  }
+  t << "\n";
+  auto row = [&](const char* name, auto get) {
+    std::snprintf(line, sizeof line, "%-22s", name);
+    t << line;
+    for (const auto& [label, r] : runs) {
+      std::snprintf(line, sizeof line, "%22s", get(r).c_str());
+      t << line;
+    }
+    t << "\n";
+  };
+  row("status", [](const RunResult& r) { return std::string(to_string(r.report.status)); });
+  row("int |mu| dt", [](const RunResult& r) { return fmt(r.metrics.cost_mu); });
+  row("int (|u1| - g) dt", [](const RunResult& r) { return fmt(r.metrics.cost_u1); });
+  row("int |u2| dt", [](const RunResult& r) { return fmt(r.metrics.cost_u2); });
+  row("peak |mu|", [](const RunResult& r) { return fmt(r.metrics.peak_mu); });
+  row("u1(0)", [](const RunResult& r) { return fmt(r.metrics.initial_u1); });
+  row("peak u1", [](const RunResult& r) { return fmt(r.metrics.peak_u1); });
+  row("peak |u2|", [](const RunResult& r) { return fmt(r.metrics.peak_abs_u2); });
+  row("settling time [s]", [](const RunResult& r) {
+    return r.metrics.settle_time ? fmt(*r.metrics.settle_time) : std::string("not settled");
+  });
+  row("roll turns", [](const RunResult& r) { return fmt(r.metrics.turns, 3); });
+  row("steps / events", [](const RunResult& r) {
+    return std::to_string(r.report.steps) + " / " + std::to_string(r.report.events);
+  });
+  if (fr.plot == "chapter4") {
+    row("min |a_d - g|", [](const RunResult& r) {
+      const auto& s = r.series;
+      const std::size_t cx = s.column("ad_x"), cy = s.column("ad_y");
+      double m = INFINITY;
+      for (std::size_t i = 0; i < s.rows(); ++i) m = std::min(m, std::hypot(s.at(i, cx), s.at(i, cy) + 1.0));
+      return fmt(m);
+    });
+  }
+  res.report = t.str();
+  if (o.plot) {
+    const std::string png = (fs::path(o.output_dir) / (fr.info.name + ".png")).string();
+    run_plot(o, fr.plot, png, plot_inputs);
+    res.files.push_back(png);
+    if (fr.plot == "chapter4") {
+      for (const char* extra : {"path", "virtual-control"}) {
+        const std::string p2 = (fs::path(o.output_dir) / (fr.info.name + "_" + extra + ".png")).string();
+        run_plot(o, extra, p2, plot_inputs);
+        res.files.push_back(p2);
+      }
+    }
+  }
+  return res;
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  return nlohmann::json::parse(in);
+}
+
+double jnum(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
+
+ReproduceResult reproduce_table_3_1(const ReproduceOptions& o) {
+  ReproduceResult res;
+  res.output_dir = o.output_dir;
+  const std::string campaign = (fs::path(o.source_dir) / "scenarios" / "thesis" / "table3_1.yaml").string();
+  struct Thesis {
+    const char* metric;
+    const char* title;
+    double conv, mod, win;
+  };
+  const Thesis thesis[] = {{"cost_mu", "int |mu| dt", 27.67, 8.65, 70.8},
+                           {"cost_u1", "int (|u1| - 1) dt", 37.21, 1.14, 81.4},
+                           {"cost_u2", "int |u2| dt", 12.68, 11.05, 53.7},
+                           {"cost_total", "int (|mu| + |u1| - 1 + |u2|) dt", 77.56, 20.84, 91.0}};
+  std::vector<std::pair<std::string, nlohmann::json>> readings;
+  for (const char* reading : {"area", "radius-angle"}) {
+    const CampaignSpec s2 = load_campaign_file(campaign, {{"sampling.0.reading", reading}});
+    CampaignOptions co;
+    co.output_dir = (fs::path(o.output_dir) / reading).string();
+    co.threads = o.threads;
+    const CampaignOutcome out = run_campaign(s2, co);
+    (void)out;
+    res.files.push_back(co.output_dir + "/runs.csv");
+    res.files.push_back(co.output_dir + "/summary.json");
+    readings.emplace_back(reading, read_json(co.output_dir + "/summary.json"));
+  }
+  std::ostringstream t;
+  t << "Thesis Table 3.1 vs vtolkit (" << readings.front().second["campaign"]["runs"].get<double>()
+    << " paired runs each; mean (median); modified wins % [95% CI])\n\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "%-32s | %-22s | %-40s | %-40s\n", "cost", "thesis conv / mod / win",
+                "ours, area reading", "ours, radius-angle reading");
+  t << line << std::string(145, '-') << "\n";
+  for (const auto& th : thesis) {
+    std::string cells[2];
+    for (int k = 0; k < 2; ++k) {
+      const auto& st = readings[k].second["statistics"];
+      const auto& c = st["controllers"]["conventional"]["metrics"][th.metric];
+      const auto& m = st["controllers"]["modified-nonnegative"]["metrics"][th.metric];
+      const auto& p = st["pairs"][0]["metrics"][th.metric];
+      cells[k] = fmt(jnum(c["mean"])) + " (" + fmt(jnum(c["median"])) + ") / " + fmt(jnum(m["mean"])) +
+                 " (" + fmt(jnum(m["median"])) + ") / " + fmt(jnum(p["b_win_percent"]), 3) + "% [" +
+                 fmt(jnum(p["b_win_percent_ci95"][0]), 3) + ", " + fmt(jnum(p["b_win_percent_ci95"][1]), 3) + "]";
+    }
+    std::snprintf(line, sizeof line, "%-32s | %6.2f / %5.2f / %4.1f%%  | %-40s | %-40s\n", th.title,
+                  th.conv, th.mod, th.win, cells[0].c_str(), cells[1].c_str());
+    t << line;
+  }
+  for (const auto& [reading, j] : readings) {
+    const auto& st = j["statistics"]["controllers"];
+    t << "\n" << reading << " reading, run status:";
+    for (const char* c : {"conventional", "modified-nonnegative"}) {
+      t << " " << c << " {";
+      bool first = true;
+      for (auto it = st[c]["status"].begin(); it != st[c]["status"].end(); ++it) {
+        t << (first ? "" : ", ") << it.key() << " " << it.value().get<double>();
+        first = false;
+      }
+      t << "}";
+    }
+  }
+  t << "\nhorizon 40 s, dopri5 rtol = atol = 1e-9, k2 on the principal branch at t = 0; "
+       "files under " << o.output_dir << "\n";
+  res.report = t.str();
+  if (o.plot) {
+    for (const auto& [reading, j] : readings) {
+      const std::string png = (fs::path(o.output_dir) / ("table3_1_" + reading + ".png")).string();
+      run_plot(o, "monte-carlo", png, {(fs::path(o.output_dir) / reading / "runs.csv").string()});
+      res.files.push_back(png);
+    }
+  }
+  return res;
+}
+
+ReproduceResult reproduce_chapter4(const ReproduceOptions& o) {
+  ReproduceResult res;
+  res.output_dir = o.output_dir;
+  std::ostringstream t;
+  for (const char* name : {"chapter4_aimed", "chapter4_random"}) {
+    const std::string campaign =
+        (fs::path(o.source_dir) / "scenarios" / "thesis" / (std::string(name) + ".yaml")).string();
+    const CampaignSpec spec = load_campaign_file(campaign);
+    CampaignOptions co;
+    co.output_dir = (fs::path(o.output_dir) / name).string();
+    co.threads = o.threads;
+    run_campaign(spec, co);
+    res.files.push_back(co.output_dir + "/summary.json");
+    const nlohmann::json j = read_json(co.output_dir + "/summary.json");
+    t << spec.description << "\n";
+    char line[256];
+    std::snprintf(line, sizeof line, "%-28s %14s %14s %14s %14s %14s %8s\n", "controller",
+                  "int|mu| mean", "int|mu| med", "peak|u2| mean", "peak|u2| med", "int|u2| mean", "ok");
+    t << line;
+    for (const auto& v : spec.controllers) {
+      const auto& c = j["statistics"]["controllers"][v.label];
+      const auto& m = c["metrics"];
+      double ok = c["status"].contains("ok") ? c["status"]["ok"].get<double>() : 0.0;
+      std::snprintf(line, sizeof line, "%-28s %14s %14s %14s %14s %14s %8.0f\n", v.label.c_str(),
+                    fmt(jnum(m["cost_mu"]["mean"])).c_str(), fmt(jnum(m["cost_mu"]["median"])).c_str(),
+                    fmt(jnum(m["peak_abs_u2"]["mean"])).c_str(),
+                    fmt(jnum(m["peak_abs_u2"]["median"])).c_str(),
+                    fmt(jnum(m["cost_u2"]["mean"])).c_str(), ok);
+      t << line;
+    }
+    t << "\n";
+  }
+  res.report = t.str();
+  return res;
+}
+
+}  // namespace
+
+std::string default_source_dir() {
+  if (const char* e = std::getenv("VTOLKIT_SOURCE_DIR")) return e;
+  return VTOLKIT_SOURCE_DIR_DEFAULT;
+}
+
+const std::vector<ReproductionInfo>& reproductions() {
+  static const std::vector<ReproductionInfo> all = [] {
+    std::vector<ReproductionInfo> v;
+    for (const auto& f : figures()) v.push_back(f.info);
+    for (const auto& c : campaign_infos()) v.push_back(c);
+    return v;
+  }();
+  return all;
+}
+
+ReproduceResult reproduce(const std::string& name, const ReproduceOptions& options) {
+  ReproduceOptions o = options;
+  if (o.source_dir.empty()) o.source_dir = default_source_dir();
+  if (o.python.empty()) o.python = VTOLKIT_PYTHON_DEFAULT;
+  if (o.output_dir.empty()) o.output_dir = "out/reproduce/" + name;
+  for (const auto& f : figures())
+    if (f.info.name == name) return reproduce_figure(f, o);
+  if (name == "table-3.1") return reproduce_table_3_1(o);
+  if (name == "chapter4") return reproduce_chapter4(o);
+  std::string names;
+  for (const auto& r : reproductions()) names += (names.empty() ? "" : ", ") + r.name;
+  throw ConfigError("<command line>", 1, 1, "reproduce", "unknown reproduction \"" + name + "\"; expected one of: " + names);
+}
+
+}  // namespace vtolkit::app

@@ -1,0 +1,40 @@
+// Reproductions of the thesis's figures and tables: each is a scenario (or campaign) from
+// scenarios/thesis/ run for the variants the thesis compares, written under one directory with a
+// printed comparison. The same entry points serve `vtolkit reproduce` and `vtolkit.reproduce()`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace vtolkit::app {
+
+struct ReproductionInfo {
+  std::string name;      ///< e.g. "fig3.6", "table-3.1"
+  std::string thesis;    ///< the thesis figure/table and its caption, abridged
+  std::string files;     ///< scenario or campaign files used
+};
+
+const std::vector<ReproductionInfo>& reproductions();
+
+struct ReproduceOptions {
+  std::string source_dir;   ///< project root (scenarios/thesis, scripts); default compiled in
+  std::string output_dir;   ///< default out/reproduce/NAME
+  bool plot = false;        ///< also write PNGs (Debian python3 + matplotlib)
+  unsigned threads = 0;     ///< campaigns
+  std::string python;       ///< interpreter for plots; default compiled in (/usr/bin/python3)
+};
+
+struct ReproduceResult {
+  std::string output_dir;
+  std::vector<std::string> files;  ///< written files
+  std::string report;              ///< printed comparison
+};
+
+/// Run a reproduction. Throws ConfigError for an unknown name or bad files, std::runtime_error
+/// when a plot could not be made.
+ReproduceResult reproduce(const std::string& name, const ReproduceOptions& options);
+
+/// The default project root (compiled in; VTOLKIT_SOURCE_DIR in the environment overrides it).
+std::string default_source_dir();
+
+}  // namespace vtolkit::app
