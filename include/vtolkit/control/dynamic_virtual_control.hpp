@@ -30,7 +30,13 @@
 //    keeps s' = 0, and  sign -> clamp(s_eq + k_s s |v| / (K f e.v_hat), -1, 1)  makes
 //    s' = -k_s s inside the band where the clamp is inactive and equals sign(s) outside it.
 //    The motion then slides along the surface (as the Filippov solution of (4.45) does) instead
-//    of chattering. `thesis-raw` keeps the literal sign() for comparison.
+//    of chattering.
+//  - a_d_bar' -> 0 inside the region: the direction v of (4.45) turns arbitrarily fast, h2 flips
+//    with it and a_d_bar chatters about a point (measured: 10^7 steps stuck at t = 8.09 s for a
+//    weighted-law run from the set (3.64)). The thesis profile scales h2 by min(1, |v|/v_eps), which
+//    makes h2 continuous at v = 0 (where the raw law is undefined) and leaves it unchanged for
+//    |a_d_bar'| >= v_eps; h2 . a_d_bar' = 0 still holds, so the proof of Prop. 4.3.1 is untouched.
+//  `thesis-raw` keeps the literal sign() and unit direction of (4.45), for comparison.
 #pragma once
 
 #include <array>
@@ -91,6 +97,7 @@ struct DynamicVirtualControl {
   S D2 = S(20);      ///< [1/s]
   S K = S(50);       ///< deflection gain of (4.45)
   S sliding_rate = S(1000);  ///< k_s [1/s]: convergence to the sliding surface (thesis profile)
+  S v_eps = S(0.01);         ///< |a_d_bar'| below which h2 is scaled down [m/s^3] (thesis profile)
   RepulsionProfile repulsion = RepulsionProfile::thesis;
   DeflectionProfile deflection = DeflectionProfile::thesis;
 
@@ -159,7 +166,8 @@ struct DynamicVirtualControl {
           if (s_cont < S(-1)) s_cont = S(-1);
           sgn = s_cont;
         }
-        h += K * sgn * jv;  // (4.45)
+        const S scale = (deflection == DeflectionProfile::thesis && vn < v_eps) ? vn / v_eps : S(1);
+        h += (K * sgn * scale) * jv;  // (4.45)
       }
     }
     return h * f;  // (4.23)
