@@ -219,7 +219,7 @@ ReproduceResult reproduce_table_3_1(const ReproduceOptions& o) {
                            {"cost_u2", "int |u2| dt", 12.68, 11.05, 53.7},
                            {"cost_total", "int (|mu| + |u1| - 1 + |u2|) dt", 77.56, 20.84, 91.0}};
   std::vector<std::pair<std::string, nlohmann::json>> readings;
-  for (const char* reading : {"area", "radius-angle"}) {
+  for (const char* reading : {"radius-angle", "area"}) {
     const CampaignSpec s2 = load_campaign_file(campaign, {{"sampling.0.reading", reading}});
     CampaignOptions co;
     co.output_dir = (fs::path(o.output_dir) / reading).string();
@@ -234,9 +234,9 @@ ReproduceResult reproduce_table_3_1(const ReproduceOptions& o) {
   t << "Thesis Table 3.1 vs vtolkit (" << readings.front().second["campaign"]["runs"].get<double>()
     << " paired runs each; mean (median); modified wins % [95% CI])\n\n";
   char line[512];
-  std::snprintf(line, sizeof line, "%-32s | %-22s | %-40s | %-40s\n", "cost", "thesis conv / mod / win",
-                "ours, area reading", "ours, radius-angle reading");
-  t << line << std::string(145, '-') << "\n";
+  std::snprintf(line, sizeof line, "%-32s | %-23s | %-48s | %-48s\n", "cost", "thesis conv / mod / win",
+                "ours, radius-angle reading (default)", "ours, area reading");
+  t << line << std::string(160, '-') << "\n";
   for (const auto& th : thesis) {
     std::string cells[2];
     for (int k = 0; k < 2; ++k) {
@@ -248,7 +248,7 @@ ReproduceResult reproduce_table_3_1(const ReproduceOptions& o) {
                  " (" + fmt(jnum(m["median"])) + ") / " + fmt(jnum(p["b_win_percent"]), 3) + "% [" +
                  fmt(jnum(p["b_win_percent_ci95"][0]), 3) + ", " + fmt(jnum(p["b_win_percent_ci95"][1]), 3) + "]";
     }
-    std::snprintf(line, sizeof line, "%-32s | %6.2f / %5.2f / %4.1f%%  | %-40s | %-40s\n", th.title,
+    std::snprintf(line, sizeof line, "%-32s | %6.2f / %5.2f / %4.1f%%  | %-48s | %-48s\n", th.title,
                   th.conv, th.mod, th.win, cells[0].c_str(), cells[1].c_str());
     t << line;
   }
