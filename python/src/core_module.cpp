@@ -1,0 +1,504 @@
+// vtolkit._core: the compiled half of the Python module `vtolkit`.
+//
+// A thin layer over the one path the CLI uses (src/scenario -> src/registry -> src/io):
+//   load_scenario_file / load_scenario_text (+ --set overrides via parse_override)
+//   -> run_scenario -> TimeSeries / RunMetrics / SimulationReport -> summary_json / write_csv.
+// Nothing here re-implements parsing, defaults, metrics or output formatting; the pure-Python
+// package (python/vtolkit) adds argument conversion, the Result object and the plots.
+//
+// The GIL is released while scenarios are parsed and run, so Python threads run in parallel.
+// ConfigError becomes vtolkit.ScenarioError (defined in vtolkit/_errors.py) with file, line,
+// column, key and message attributes and the CLI's message as its text.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "campaign/campaign.hpp"
+#include "io/atomic_file.hpp"
+#include "io/run_output.hpp"
+#include "registry/parameters.hpp"
+#include "registry/registry.hpp"
+#include "scenario/scenario.hpp"
+
+namespace py = pybind11;
+using namespace vtolkit;
+using namespace vtolkit::app;
+
+namespace {
+
+using Memory = PvtolCascade::Memory;
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+/// The scenario named by (kind, text): kind "file" reads the file `text` (errors name it as the
+/// CLI does), kind "text" parses `text` as YAML with `source` naming it in messages. `sets` are
+/// "key.path=value" strings, exactly the CLI's --set arguments.
+Scenario load(const std::string& kind, const std::string& text, const std::string& source,
+              const std::vector<std::string>& sets) {
+  std::vector<Override> overrides;
+  overrides.reserve(sets.size());
+  for (const auto& a : sets) overrides.push_back(parse_override(a));
+  if (kind == "file") return load_scenario_file(text, overrides);
+  if (kind == "text") return load_scenario_text(text, source, overrides);
+  throw std::invalid_argument("scenario kind must be 'file' or 'text', got '" + kind + "'");
+}
+
+Scenario load_without_gil(const std::string& kind, const std::string& text,
+                          const std::string& source, const std::vector<std::string>& sets) {
+  py::gil_scoped_release nogil;
+  return load(kind, text, source, sets);
+}
+
+/// The typed, validated configuration (defaults filled in) as nested dicts.
+py::dict config_dict(const Scenario& s) {
+  py::dict model, controller, gains, initial, simulation, out;
+  model["type"] = s.model.type;
+  model["gravity"] = s.model.gravity;
+  model["epsilon"] = s.model.epsilon;
+
+  const auto& c = s.controller;
+  controller["type"] = c.type;
+  controller["thrust_law"] = c.thrust_law;
+  controller["weight_ratio"] = c.weight_ratio;
+  controller["virtual_control"] = c.virtual_control;
+  controller["b0"] = c.b0;
+  controller["saturation"] = c.saturation;
+  controller["c0"] = c.c0;
+  controller["D1"] = c.D1;
+  controller["D2"] = c.D2;
+  controller["K"] = c.K;
+  controller["repulsion"] = c.repulsion;
+  controller["deflection"] = c.deflection;
+  gains["c11"] = c.c11;
+  gains["c12"] = c.c12;
+  gains["c21"] = c.c21;
+  gains["c22"] = c.c22;
+  gains["d1"] = c.d1;
+  gains["d2"] = c.d2;
+  controller["gains"] = gains;
+  controller["epsilon"] = c.epsilon.value_or(s.model.epsilon);  // as the registry resolves it
+  controller["gravity"] = c.gravity.value_or(s.model.gravity);
+
+  const bool cg = s.initial_state.coordinates == Coordinates::centre_of_gravity;
+  initial["coordinates"] = cg ? "centre_of_gravity" : "control_point";
+  const char* const cp_names[] = {"lambda_x", "sigma_x", "lambda_y", "sigma_y", "theta", "omega"};
+  const char* const cg_names[] = {"x", "vx", "y", "vy", "theta", "omega"};
+  for (std::size_t i = 0; i < 6; ++i) initial[cg ? cg_names[i] : cp_names[i]] = s.initial_state.values[i];
+
+  const auto& o = s.simulation.options;
+  simulation["duration"] = o.duration;
+  simulation["sample_period"] = o.sample_period;
+  simulation["integrator"] = std::string(to_string(o.integrator));
+  simulation["rtol"] = o.rtol;
+  simulation["atol"] = o.atol;
+  simulation["initial_step"] = o.initial_step;
+  simulation["max_step"] = o.max_step;
+  simulation["fixed_step"] = o.fixed_step;
+  simulation["control_rate"] = o.control_rate;
+  simulation["max_steps"] = o.max_steps;
+  simulation["locate_events"] = o.locate_events;
+  simulation["divergence_threshold"] = o.divergence_threshold;
+  simulation["settle_tolerance"] = s.simulation.settle_tolerance;
+
+  out["source"] = s.source;
+  out["name"] = s.name;
+  out["description"] = s.description;
+  out["model"] = model;
+  out["controller"] = controller;
+  out["initial_state"] = initial;
+  out["simulation"] = simulation;
+  return out;
+}
+
+/// A finished run: the scenario it ran and its result, kept together so that the CSV and summary
+/// are written by the same functions as the CLI's.
+struct Run {
+  Scenario scenario;
+  RunResult result;
+};
+
+py::array readonly(py::array a) {
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+/// The row-major series as a read-only (rows, columns) array that views the run's own storage.
+py::array series_array(py::object self) {
+  const Run& r = self.cast<const Run&>();
+  const TimeSeries& s = r.result.series;
+  const auto cols = static_cast<py::ssize_t>(s.columns.size());
+  const auto rows = static_cast<py::ssize_t>(s.rows());
+  if (rows == 0) return readonly(py::array_t<double>(std::vector<py::ssize_t>{0, cols}));
+  constexpr auto w = static_cast<py::ssize_t>(sizeof(double));
+  return readonly(py::array_t<double>({rows, cols}, {cols * w, w}, s.data.data(), self));
+}
+
+/// Rows of a (..., n) array, checking the last dimension.
+struct Rows {
+  Array a;
+  py::ssize_t count;
+  bool single;  ///< a 1-D array (one row)
+  const double* row(py::ssize_t i) const { return a.data() + (count == 1 ? 0 : i) * a.shape(a.ndim() - 1); }
+};
+
+Rows rows_of(const py::handle& obj, py::ssize_t n, const char* what) {
+  Array a = Array::ensure(obj);
+  if (!a) throw py::type_error(std::string(what) + ": expected an array of numbers");
+  if (a.ndim() < 1 || a.ndim() > 2 || a.shape(a.ndim() - 1) != n)
+    throw py::value_error(std::string(what) + ": expected shape (" + std::to_string(n) + ",) or (N, " +
+                          std::to_string(n) + ")");
+  const py::ssize_t count = a.ndim() == 1 ? 1 : a.shape(0);
+  return {a, count, a.ndim() == 1};
+}
+
+py::array_t<double> new_rows(py::ssize_t count, bool single, py::ssize_t n) {
+  if (single) return py::array_t<double>(n);
+  return py::array_t<double>(std::vector<py::ssize_t>{count, n});
+}
+
+PvtolState<double> cg_state(const double* v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
+ControlPointState<double> cp_state(const double* v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
+
+/// One step of the registry's PVTOL cascade, for users who write their own loop.
+struct Controller {
+  Scenario scenario;
+  PvtolCascade law;
+
+  ControlPointState<double> control_point(const double* v, bool at_control_point) const {
+    return at_control_point ? cp_state(v) : to_control_point(cg_state(v), law.epsilon);
+  }
+
+  py::array_t<double> initial_memory(const py::object& state, bool at_control_point) const {
+    const Rows s = rows_of(state, 6, "state");
+    if (!s.single) throw py::value_error("state: expected one state of shape (6,)");
+    const Memory m = law.initial_memory(control_point(s.row(0), at_control_point));
+    py::array_t<double> out(Memory::size);
+    m.write(out.mutable_data());
+    return out;
+  }
+
+  py::dict compute(const py::object& state, const py::object& memory, bool at_control_point) const {
+    const Rows s = rows_of(state, 6, "state");
+    if (!s.single) throw py::value_error("state: expected one state of shape (6,)");
+    Memory m;
+    if (memory.is_none()) {
+      m = law.initial_memory(control_point(s.row(0), at_control_point));
+    } else {
+      const Rows mr = rows_of(memory, Memory::size, "memory");
+      if (!mr.single) throw py::value_error("memory: expected one memory vector");
+      m = Memory::read(mr.row(0));
+    }
+    // The same overloads the closed loop calls (CG input converts with the controller's epsilon).
+    const PvtolCascade::Output o =
+        at_control_point ? law.compute(cp_state(s.row(0)), m) : law.compute(cg_state(s.row(0)), m);
+    const auto& d = o.diag;
+    auto vec2 = [](const Vec2<double>& v) {
+      py::array_t<double> a(2);
+      a.mutable_at(0) = v.x();
+      a.mutable_at(1) = v.y();
+      return a;
+    };
+    py::array_t<double> mem(Memory::size), rate(Memory::size);
+    m.write(mem.mutable_data());
+    o.memory_rate.write(rate.mutable_data());
+    py::dict r;
+    r["u1"] = o.u1;
+    r["u2"] = o.u2;
+    r["u1_bar"] = d.u1_bar;
+    r["u1_bar_dot"] = d.u1_bar_dot;
+    r["k1"] = d.k1;
+    r["k1_dot"] = d.k1_dot;
+    r["k2"] = d.k2;
+    r["k2_dot"] = d.k2_dot;
+    r["k2_ddot"] = d.k2_ddot;
+    r["zeta1"] = d.zeta1;
+    r["zeta2"] = d.zeta2;
+    r["psi_norm"] = d.psi_norm;
+    r["psi"] = vec2(d.psi);
+    r["a_d"] = vec2(d.a_d);
+    r["ad_x"] = d.a_d.x();
+    r["ad_y"] = d.a_d.y();
+    r["a_d_dot"] = vec2(d.a_d_dot);
+    r["singular"] = o.singular;
+    r["memory"] = mem;
+    r["memory_rate"] = rate;
+    return r;
+  }
+};
+
+/// The registry's PVTOL model with its coordinate transforms.
+struct Model {
+  Scenario scenario;
+  Pvtol<double> plant;
+
+  py::array_t<double> derivative(const py::object& state, const py::object& input) const {
+    const Rows s = rows_of(state, 6, "state");
+    const Rows u = rows_of(input, 2, "input");
+    if (s.count != u.count && s.count != 1 && u.count != 1)
+      throw py::value_error("state and input: different numbers of rows (" + std::to_string(s.count) +
+                            " and " + std::to_string(u.count) + ")");
+    const py::ssize_t n = std::max(s.count, u.count);
+    py::array_t<double> out = new_rows(n, s.single && u.single, 6);
+    double* o = out.mutable_data();
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const double* ui = u.row(i);
+      const PvtolState<double> d = plant.derivative(cg_state(s.row(i)), {ui[0], ui[1]});
+      const double v[] = {d.x, d.vx, d.y, d.vy, d.theta, d.omega};
+      std::copy(std::begin(v), std::end(v), o + 6 * i);
+    }
+    return out;
+  }
+
+  py::array_t<double> to_control_point_rows(const py::object& state) const {
+    const Rows s = rows_of(state, 6, "state");
+    py::array_t<double> out = new_rows(s.count, s.single, 6);
+    double* o = out.mutable_data();
+    for (py::ssize_t i = 0; i < s.count; ++i) {
+      const ControlPointState<double> p = to_control_point(cg_state(s.row(i)), plant.params.epsilon);
+      const double v[] = {p.lambda_x, p.sigma_x, p.lambda_y, p.sigma_y, p.theta, p.omega};
+      std::copy(std::begin(v), std::end(v), o + 6 * i);
+    }
+    return out;
+  }
+
+  py::array_t<double> to_centre_of_gravity_rows(const py::object& point) const {
+    const Rows s = rows_of(point, 6, "control-point state");
+    py::array_t<double> out = new_rows(s.count, s.single, 6);
+    double* o = out.mutable_data();
+    for (py::ssize_t i = 0; i < s.count; ++i) {
+      const PvtolState<double> c = to_centre_of_gravity(cp_state(s.row(i)), plant.params.epsilon);
+      const double v[] = {c.x, c.vx, c.y, c.vy, c.theta, c.omega};
+      std::copy(std::begin(v), std::end(v), o + 6 * i);
+    }
+    return out;
+  }
+};
+
+const char* kind_name(ParamKind k) {
+  switch (k) {
+    case ParamKind::number: return "number";
+    case ParamKind::integer: return "integer";
+    case ParamKind::text: return "text";
+    case ParamKind::choice: return "choice";
+    case ParamKind::boolean: return "boolean";
+  }
+  return "?";
+}
+
+/// The parameter table `vtolkit list` prints.
+py::list components() {
+  py::list out;
+  for (const auto& c : component_specs()) {
+    py::list params;
+    for (const auto& p : c.params) {
+      py::dict d;
+      d["key"] = p.key;
+      d["kind"] = kind_name(p.kind);
+      d["default"] = p.default_text;
+      d["required"] = p.required;
+      d["units"] = p.units;
+      d["meaning"] = p.meaning;
+      d["choices"] = p.choices;
+      if (p.kind == ParamKind::number || p.kind == ParamKind::integer) {
+        d["min"] = p.min > -1e299 ? py::object(py::float_(p.min)) : py::object(py::none());
+        d["max"] = p.max < 1e299 ? py::object(py::float_(p.max)) : py::object(py::none());
+        d["min_exclusive"] = p.min_exclusive;
+      }
+      params.append(d);
+    }
+    py::dict d;
+    d["section"] = c.section;
+    d["name"] = c.name;
+    d["summary"] = c.summary;
+    d["thesis"] = c.thesis;
+    d["params"] = params;
+    out.append(d);
+  }
+  return out;
+}
+
+/// Set from Python (another thread) to interrupt a running campaign, as SIGINT does for `vtolkit mc`.
+struct StopFlag {
+  std::atomic<bool> stop{false};
+};
+
+py::dict campaign(const std::string& file, const std::vector<std::string>& sets,
+                  std::string output_dir, unsigned threads, bool resume, bool progress,
+                  StopFlag& flag) {
+  CampaignOutcome r;
+  CampaignSpec spec;
+  {
+    py::gil_scoped_release nogil;
+    std::vector<Override> overrides;
+    for (const auto& a : sets) overrides.push_back(parse_override(a));
+    spec = load_campaign_file(file, overrides);
+    if (output_dir.empty()) output_dir = "out/mc/" + spec.name;  // as `vtolkit mc`
+    CampaignOptions o;
+    o.output_dir = output_dir;
+    o.threads = threads;
+    o.resume = resume;
+    o.progress = progress;
+    o.stop = &flag.stop;
+    r = run_campaign(spec, o);
+  }
+  py::dict d;
+  d["name"] = spec.name;
+  d["source"] = spec.source;
+  d["runs"] = spec.runs;
+  d["controllers"] = [&] {
+    std::vector<std::string> labels;
+    for (const auto& v : spec.controllers) labels.push_back(v.label);
+    return labels;
+  }();
+  d["output_dir"] = output_dir;
+  d["complete"] = r.complete;
+  d["runs_done"] = r.runs_done;
+  d["runs_resumed"] = r.runs_resumed;
+  d["seconds"] = r.seconds;
+  d["summary_table"] = r.summary_table;
+  return d;
+}
+
+void translate_config_error(const ConfigError& e) {
+  try {
+    py::object cls = py::module_::import("vtolkit._errors").attr("ScenarioError");
+    py::object exc = cls(e.what(), py::arg("file") = e.file(), py::arg("line") = e.line(),
+                         py::arg("column") = e.column(), py::arg("key") = e.key(),
+                         py::arg("message") = e.message());
+    PyErr_SetObject(cls.ptr(), exc.ptr());
+  } catch (py::error_already_set&) {
+    PyErr_SetString(PyExc_ValueError, e.what());  // vtolkit._errors unavailable: plain ValueError
+  }
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "vtolkit compiled core: scenarios, the registry's runner, controllers and models";
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const ConfigError& e) {
+      translate_config_error(e);
+    }
+  });
+
+  m.def(
+      "resolve",
+      [](const std::string& kind, const std::string& text, const std::string& source,
+         const std::vector<std::string>& sets) {
+        const Scenario s = load_without_gil(kind, text, source, sets);
+        py::dict d = config_dict(s);
+        d["resolved_yaml"] = s.resolved_yaml;
+        return d;
+      },
+      py::arg("kind"), py::arg("text"), py::arg("source"), py::arg("sets"),
+      "Load and validate a scenario; its typed configuration (defaults filled in) and resolved YAML.");
+
+  py::class_<Run, std::shared_ptr<Run>>(m, "Run", "A finished run: scenario, series, metrics, report")
+      .def_property_readonly("columns", [](const Run& r) { return r.result.series.columns; })
+      .def_property_readonly("data", &series_array,
+                             "(rows, columns) read-only array viewing the sampled series")
+      .def_property_readonly("resolved_yaml", [](const Run& r) { return r.scenario.resolved_yaml; })
+      .def_property_readonly("config", [](const Run& r) { return config_dict(r.scenario); })
+      .def("summary_json", [](const Run& r) { return summary_json(r.scenario, r.result); },
+           "The JSON summary, the text `vtolkit run --summary` writes")
+      .def("csv",
+           [](const Run& r) {
+             std::ostringstream o;
+             write_csv(o, r.result.series);
+             return o.str();
+           },
+           "The CSV text `vtolkit run -o` writes")
+      .def("write_csv",
+           [](const Run& r, const std::string& path) {
+             py::gil_scoped_release nogil;
+             write_file_atomically(path, [&](std::ostream& o) { write_csv(o, r.result.series); });
+           },
+           py::arg("path"), "Write the CSV atomically (temporary file + rename), as the CLI does")
+      .def("write_summary",
+           [](const Run& r, const std::string& path) {
+             const std::string text = summary_json(r.scenario, r.result);
+             py::gil_scoped_release nogil;
+             write_file_atomically(path, [&](std::ostream& o) { o << text; });
+           },
+           py::arg("path"), "Write the JSON summary atomically");
+
+  m.def(
+      "run",
+      [](const std::string& kind, const std::string& text, const std::string& source,
+         const std::vector<std::string>& sets, bool record_series) {
+        auto r = std::make_shared<Run>();
+        {
+          py::gil_scoped_release nogil;
+          r->scenario = load(kind, text, source, sets);
+          r->result = run_scenario(r->scenario, record_series);
+        }
+        return r;
+      },
+      py::arg("kind"), py::arg("text"), py::arg("source"), py::arg("sets"),
+      py::arg("record_series") = true,
+      "Load a scenario (kind 'file' or 'text', overrides as CLI --set strings) and run it with the "
+      "registry's run_scenario, without the GIL.");
+
+  py::class_<Controller, std::shared_ptr<Controller>>(m, "Controller",
+                                                      "The registry's PVTOL cascade controller")
+      .def(py::init([](const std::string& kind, const std::string& text, const std::string& source,
+                       const std::vector<std::string>& sets) {
+             auto c = std::make_shared<Controller>();
+             c->scenario = load_without_gil(kind, text, source, sets);
+             c->law = make_pvtol_cascade(c->scenario.controller, c->scenario.model);
+             return c;
+           }),
+           py::arg("kind"), py::arg("text"), py::arg("source"), py::arg("sets"))
+      .def("compute", &Controller::compute, py::arg("state"), py::arg("memory") = py::none(),
+           py::arg("control_point") = false)
+      .def("initial_memory", &Controller::initial_memory, py::arg("state"),
+           py::arg("control_point") = false)
+      .def_property_readonly("config", [](const Controller& c) { return config_dict(c.scenario); })
+      .def_property_readonly("gravity", [](const Controller& c) { return c.law.gravity; })
+      .def_property_readonly("epsilon", [](const Controller& c) { return c.law.epsilon; })
+      .def_property_readonly_static("memory_size", [](py::object) { return Memory::size; });
+
+  py::class_<Model, std::shared_ptr<Model>>(m, "Model", "The registry's PVTOL model")
+      .def(py::init([](const std::string& kind, const std::string& text, const std::string& source,
+                       const std::vector<std::string>& sets) {
+             auto p = std::make_shared<Model>();
+             p->scenario = load_without_gil(kind, text, source, sets);
+             p->plant = make_pvtol(p->scenario.model);
+             return p;
+           }),
+           py::arg("kind"), py::arg("text"), py::arg("source"), py::arg("sets"))
+      .def("derivative", &Model::derivative, py::arg("state"), py::arg("input"))
+      .def("to_control_point", &Model::to_control_point_rows, py::arg("state"))
+      .def("to_centre_of_gravity", &Model::to_centre_of_gravity_rows, py::arg("point"))
+      .def_property_readonly("config", [](const Model& p) { return config_dict(p.scenario); })
+      .def_property_readonly("gravity", [](const Model& p) { return p.plant.params.gravity; })
+      .def_property_readonly("epsilon", [](const Model& p) { return p.plant.params.epsilon; });
+
+  py::class_<StopFlag, std::shared_ptr<StopFlag>>(m, "StopFlag", "Interrupts a running campaign")
+      .def(py::init<>())
+      .def("set", [](StopFlag& f) { f.stop.store(true); })
+      .def("is_set", [](const StopFlag& f) { return f.stop.load(); });
+  m.def("campaign", &campaign, py::arg("file"), py::arg("sets"), py::arg("output_dir"),
+        py::arg("threads"), py::arg("resume"), py::arg("progress"), py::arg("stop"),
+        "Run (or resume) a campaign file with the campaign engine of `vtolkit mc`, without the GIL");
+  m.def("components", &components, "The parameter table `vtolkit list` prints");
+  m.def("columns",
+        [](const std::string& kind, const std::string& text, const std::string& source,
+           const std::vector<std::string>& sets) {
+          return pvtol_columns(load_without_gil(kind, text, source, sets).controller);
+        },
+        py::arg("kind"), py::arg("text"), py::arg("source"), py::arg("sets"),
+        "CSV column names of a run of this scenario");
+  m.def("format_double", &format_double, py::arg("value"),
+        "Shortest decimal text that reads back to exactly `value` (the CSV's formatting)");
+}
