@@ -165,8 +165,9 @@ ReproduceResult reproduce_figure(const FigureReproduction& fr, const ReproduceOp
   row("u1(0)", [](const RunResult& r) { return fmt(r.metrics.initial_u1); });
   row("peak u1", [](const RunResult& r) { return fmt(r.metrics.peak_u1); });
   row("peak |u2|", [](const RunResult& r) { return fmt(r.metrics.peak_abs_u2); });
-  row("settling time [s]", [](const RunResult& r) {
-    return r.metrics.settle_time ? fmt(*r.metrics.settle_time) : std::string("not settled");
+  row("settling time [s]", [&](const RunResult& r) {
+    return r.metrics.settle_time ? fmt(*r.metrics.settle_time)
+                                 : "> " + fmt(r.report.t_end) + " (|mu| " + fmt(r.metrics.final_mu, 2) + ")";
   });
   row("roll turns", [](const RunResult& r) { return fmt(r.metrics.turns, 3); });
   row("steps / events", [](const RunResult& r) {
