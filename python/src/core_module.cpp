@@ -26,6 +26,7 @@
 #include "io/run_output.hpp"
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
+#include "reproduce/reproduce.hpp"
 #include "scenario/scenario.hpp"
 
 namespace py = pybind11;
@@ -499,6 +500,33 @@ PYBIND11_MODULE(_core, m) {
         },
         py::arg("kind"), py::arg("text"), py::arg("source"), py::arg("sets"),
         "CSV column names of a run of this scenario");
+  m.def(
+      "reproduce",
+      [](const std::string& name, const std::string& output_dir, bool plot, unsigned threads) {
+        ReproduceOptions o;
+        o.output_dir = output_dir;
+        o.plot = plot;
+        o.threads = threads;
+        ReproduceResult r;
+        {
+          py::gil_scoped_release release;
+          r = reproduce(name, o);
+        }
+        py::dict d;
+        d["output_dir"] = r.output_dir;
+        d["files"] = r.files;
+        d["report"] = r.report;
+        return d;
+      },
+      py::arg("name"), py::arg("output_dir") = "", py::arg("plot") = true, py::arg("threads") = 0,
+      "Run a thesis reproduction as `vtolkit reproduce NAME [--plot]` does");
+  m.def("reproductions",
+        [] {
+          py::list l;
+          for (const auto& r : reproductions()) l.append(py::make_tuple(r.name, r.thesis, r.files));
+          return l;
+        },
+        "(name, thesis caption, files) of every reproduction");
   m.def("format_double", &format_double, py::arg("value"),
         "Shortest decimal text that reads back to exactly `value` (the CSV's formatting)");
 }

@@ -40,7 +40,7 @@ except ImportError as _exc:  # a source checkout without a build: plotting still
 else:
     _core_import_error = None
 
-__all__ = ["simulate", "Result", "Controller", "Model", "ScenarioError", "campaign",
+__all__ = ["simulate", "reproduce", "reproductions", "Result", "Controller", "Model", "ScenarioError", "campaign",
            "CampaignResult", "components", "columns", "resolve", "plot", "CG_NAMES", "CONTROL_POINT_NAMES", "INPUT_NAMES", "MEMORY_NAMES"]
 __version__ = "0.1.0"
 
@@ -70,6 +70,19 @@ def simulate(scenario, /, **overrides):
     kind, text, source = _scenario.scenario_source(scenario)
     run = _require_core().run(kind, text, source, _scenario.override_sets(overrides))
     return Result(run)
+
+
+def reproduce(name, output_dir="", *, plot=True, threads=0):
+    """Reproduce a thesis figure or table as ``vtolkit reproduce NAME [--plot]`` does: runs its
+    scenario or campaign variants, writes CSVs/JSON (and PNGs with ``plot=True``) under
+    `output_dir` (default out/reproduce/NAME) and returns a dict with ``output_dir``, ``files``
+    and ``report`` (the printed comparison). Names: see :func:`reproductions`."""
+    return _require_core().reproduce(name, str(output_dir), plot, threads)
+
+
+def reproductions():
+    """The available reproductions as (name, thesis figure/table, files) tuples."""
+    return [tuple(r) for r in _require_core().reproductions()]
 
 
 def resolve(scenario, /, **overrides):
