@@ -58,7 +58,8 @@ def main(argv):
     try:
         if kind == "monte-carlo":
             fig = vp.monte_carlo(inputs[0], ["cost_mu", "cost_u1", "cost_u2", "cost_total"],
-                                 title=os.path.basename(os.path.dirname(os.path.abspath(inputs[0]))))
+                                 title=os.path.basename(os.path.dirname(os.path.abspath(inputs[0]))),
+                                 xscale="symlog")
         else:
             runs = [vp.read_csv(p, label) for p, label in map(split_spec, inputs)]
             if kind in ("time", "chapter4"):

@@ -624,8 +624,19 @@ def win_rates(table, costs=None, *, controller="controller", run="run", baseline
     return out
 
 
+def _symlog_edges(values, bins):
+    """Bin edges equally spaced in sign(x) log(1 + |x|), for heavy-tailed costs."""
+    values = np.asarray(values, dtype=float)
+    t = np.sign(values) * np.log1p(np.abs(values))
+    lo, hi = float(t.min()), float(t.max())
+    if lo == hi:
+        lo, hi = lo - 0.5, hi + 0.5
+    u = np.linspace(lo, hi, (bins if isinstance(bins, int) else 30) + 1)
+    return np.sign(u) * np.expm1(np.abs(u))
+
+
 def monte_carlo(table, costs=None, *, controller="controller", run="run", baseline=None, bins=30,
-                title=None, fig=None):
+                title=None, fig=None, xscale="linear"):
     """Paired Monte Carlo distributions: for each cost a row of three axes, the histograms and
     the empirical CDFs of the cost per controller, and the histogram of the paired differences
     (controller - baseline, over the runs both completed: left of 0 the controller wins), with
@@ -638,7 +649,11 @@ def monte_carlo(table, costs=None, *, controller="controller", run="run", baseli
     or a campaign output directory (``vtolkit mc``'s runs.csv has exactly these columns).
     Failed runs (status not ok, non-finite cost) are left out of the distributions and counted
     in the legend; the ECDF is over all runs of a controller, so it stops short of 1 by the
-    fraction that failed. Returns a Figure with 3 x len(costs) axes."""
+    fraction that failed. ``xscale="symlog"`` puts the cost axes on a symmetric log scale with
+    log-spaced bins (costs near the singularity are heavy-tailed). Returns a Figure with
+    3 x len(costs) axes."""
+    if xscale not in ("linear", "symlog"):
+        raise ValueError(f"xscale must be 'linear' or 'symlog', not {xscale!r}")
     cols = _table(table)
     cost_names = _cost_columns(cols, costs, controller, run)
     rates = win_rates(cols, cost_names, controller=controller, run=run, baseline=baseline)
@@ -649,7 +664,10 @@ def monte_carlo(table, costs=None, *, controller="controller", run="run", baseli
         base = baseline if baseline is not None else labels[0]
         good = {lab: np.sort([v for v in by[lab].values() if v is not None]) for lab in labels}
         pooled = np.concatenate(list(good.values()))
-        edges = np.histogram_bin_edges(pooled, bins=bins) if pooled.size else bins
+        if xscale == "symlog" and pooled.size:
+            edges = _symlog_edges(pooled, bins)
+        else:
+            edges = np.histogram_bin_edges(pooled, bins=bins) if pooled.size else bins
         diffs = {}
         for lab in labels:
             if lab != base:
@@ -660,7 +678,8 @@ def monte_carlo(table, costs=None, *, controller="controller", run="run", baseli
             lo, hi = float(pooled_d.min()), float(pooled_d.max())
             if lo == hi:
                 lo, hi = lo - 0.5, hi + 0.5
-            diff_edges = np.linspace(lo, hi, (bins if isinstance(bins, int) else 30) + 1)
+            diff_edges = (_symlog_edges(pooled_d, bins) if xscale == "symlog" else
+                          np.linspace(lo, hi, (bins if isinstance(bins, int) else 30) + 1))
         for k, lab in enumerate(labels):
             f, total = good[lab], len(by[lab])
             failed = total - f.size
@@ -675,7 +694,11 @@ def monte_carlo(table, costs=None, *, controller="controller", run="run", baseli
                              color=f"C{k}", label=_rate_label(lab, base, rates[cost]))
         if diffs:
             diff_ax.axvline(0.0, color="k", linewidth=0.8)
-        diff_ax.locator_params(axis="x", nbins=6)
+        if xscale == "symlog":
+            for ax in (hist_ax, cdf_ax, diff_ax):
+                ax.set_xscale("symlog", linthresh=1.0)
+        else:
+            diff_ax.locator_params(axis="x", nbins=6)
         hist_ax.set_xlabel(cost)
         hist_ax.set_ylabel("runs")
         hist_ax.set_title(f"{cost}: distribution per controller", loc="left", fontsize=10)
