@@ -65,7 +65,7 @@ struct CampaignOptions {
 
 struct CampaignOutcome {
   bool complete = false;           ///< all runs done and summary written
-  std::uint64_t runs_done = 0;     ///< runs (all controllers) in runs.csv
+  std::uint64_t runs_done = 0;     ///< sampled runs (each with every controller) in runs.csv
   std::uint64_t runs_resumed = 0;  ///< of which were already there when resuming
   double seconds = 0;
   std::string summary_table;       ///< the printed table (complete campaigns)
