@@ -160,11 +160,6 @@ class Parser {
     return "?";
   }
 
-  static double number(const std::map<std::string, YAML::Node>& v, const std::string& key,
-                       double def) {
-    auto it = v.find(key);
-    return it == v.end() ? def : it->second.as<double>();
-  }
   static std::string str(const std::map<std::string, YAML::Node>& v, const std::string& key,
                          const std::string& def) {
     auto it = v.find(key);
@@ -178,6 +173,82 @@ class Parser {
   std::vector<Override> overridden_;
   mutable std::map<std::string, YAML::Node> key_nodes_;
 };
+
+using NumberSetter = void (*)(Scenario&, double);
+
+struct NumericKey {
+  const char* key;
+  NumberSetter set;
+};
+
+const std::vector<NumericKey>& numeric_keys() {
+  static const std::vector<NumericKey> keys = {
+      {"model.gravity", [](Scenario& s, double v) { s.model.gravity = v; }},
+      {"model.epsilon", [](Scenario& s, double v) { s.model.epsilon = v; }},
+      {"controller.weight_ratio", [](Scenario& s, double v) { s.controller.weight_ratio = v; }},
+      {"controller.gains.c11", [](Scenario& s, double v) { s.controller.c11 = v; }},
+      {"controller.gains.c12", [](Scenario& s, double v) { s.controller.c12 = v; }},
+      {"controller.gains.c21", [](Scenario& s, double v) { s.controller.c21 = v; }},
+      {"controller.gains.c22", [](Scenario& s, double v) { s.controller.c22 = v; }},
+      {"controller.gains.d1", [](Scenario& s, double v) { s.controller.d1 = v; }},
+      {"controller.gains.d2", [](Scenario& s, double v) { s.controller.d2 = v; }},
+      {"controller.epsilon", [](Scenario& s, double v) { s.controller.epsilon = v; }},
+      {"controller.gravity", [](Scenario& s, double v) { s.controller.gravity = v; }},
+      {"controller.b0", [](Scenario& s, double v) { s.controller.b0 = v; }},
+      {"controller.c0", [](Scenario& s, double v) { s.controller.c0 = v; }},
+      {"controller.D1", [](Scenario& s, double v) { s.controller.D1 = v; }},
+      {"controller.D2", [](Scenario& s, double v) { s.controller.D2 = v; }},
+      {"controller.K", [](Scenario& s, double v) { s.controller.K = v; }},
+      {"initial_state.lambda_x", [](Scenario& s, double v) { s.initial_state.values[0] = v; }},
+      {"initial_state.sigma_x", [](Scenario& s, double v) { s.initial_state.values[1] = v; }},
+      {"initial_state.lambda_y", [](Scenario& s, double v) { s.initial_state.values[2] = v; }},
+      {"initial_state.sigma_y", [](Scenario& s, double v) { s.initial_state.values[3] = v; }},
+      {"initial_state.x", [](Scenario& s, double v) { s.initial_state.values[0] = v; }},
+      {"initial_state.vx", [](Scenario& s, double v) { s.initial_state.values[1] = v; }},
+      {"initial_state.y", [](Scenario& s, double v) { s.initial_state.values[2] = v; }},
+      {"initial_state.vy", [](Scenario& s, double v) { s.initial_state.values[3] = v; }},
+      {"initial_state.theta", [](Scenario& s, double v) { s.initial_state.values[4] = v; }},
+      {"initial_state.omega", [](Scenario& s, double v) { s.initial_state.values[5] = v; }},
+      {"simulation.duration", [](Scenario& s, double v) { s.simulation.options.duration = v; }},
+      {"simulation.sample_period",
+       [](Scenario& s, double v) { s.simulation.options.sample_period = v; }},
+      {"simulation.rtol", [](Scenario& s, double v) { s.simulation.options.rtol = v; }},
+      {"simulation.atol", [](Scenario& s, double v) { s.simulation.options.atol = v; }},
+      {"simulation.initial_step",
+       [](Scenario& s, double v) { s.simulation.options.initial_step = v; }},
+      {"simulation.max_step", [](Scenario& s, double v) { s.simulation.options.max_step = v; }},
+      {"simulation.fixed_step", [](Scenario& s, double v) { s.simulation.options.fixed_step = v; }},
+      {"simulation.control_rate",
+       [](Scenario& s, double v) { s.simulation.options.control_rate = v; }},
+      {"simulation.max_steps",
+       [](Scenario& s, double v) { s.simulation.options.max_steps = static_cast<std::size_t>(v); }},
+      {"simulation.divergence_threshold",
+       [](Scenario& s, double v) { s.simulation.options.divergence_threshold = v; }},
+      {"simulation.settle_tolerance", [](Scenario& s, double v) { s.simulation.settle_tolerance = v; }},
+  };
+  return keys;
+}
+
+const ParamSpec* spec_of(const std::string& key) {
+  const auto dot = key.find('.');
+  if (dot == std::string::npos) return nullptr;
+  const std::string section = key.substr(0, dot), rest = key.substr(dot + 1);
+  for (const auto& c : component_specs())
+    if (c.section == section)
+      if (const ParamSpec* p = c.find(rest)) return p;
+  return nullptr;
+}
+
+/// Assign every validated numeric entry of a section through the key table (one mapping from
+/// scenario keys to fields, shared with campaign sampling).
+void assign_numbers(Scenario& sc, const std::string& section,
+                    const std::map<std::string, YAML::Node>& values) {
+  for (const auto& [key, node] : values) {
+    const std::string full = section + "." + key;
+    for (const auto& k : numeric_keys())
+      if (full == k.key) k.set(sc, node.as<double>());
+  }
+}
 
 [[noreturn]] void fail_override(const Override& o, const std::string& message) {
   if (o.origin_file.empty()) throw ConfigError(kOverrideSource, 1, 1, o.path, message);
@@ -273,31 +344,17 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
     auto [n, spec] = typed_section("model");
     const auto v = P.validate(n, "model", *spec, {"type"});
     sc.model.type = spec->name;
-    sc.model.gravity = Parser::number(v, "gravity", 1.0);
-    sc.model.epsilon = Parser::number(v, "epsilon", 0.0);
+    assign_numbers(sc, "model", v);
   }
   {  // controller
     auto [n, spec] = typed_section("controller");
     const auto v = P.validate(n, "controller", *spec, {"type"});
     auto& c = sc.controller;
     c.type = spec->name;
+    assign_numbers(sc, "controller", v);
     c.thrust_law = Parser::str(v, "thrust_law", c.thrust_law);
-    c.weight_ratio = Parser::number(v, "weight_ratio", c.weight_ratio);
     c.virtual_control = Parser::str(v, "virtual_control", c.virtual_control);
-    c.c11 = Parser::number(v, "gains.c11", c.c11);
-    c.c12 = Parser::number(v, "gains.c12", c.c12);
-    c.c21 = Parser::number(v, "gains.c21", c.c21);
-    c.c22 = Parser::number(v, "gains.c22", c.c22);
-    c.d1 = Parser::number(v, "gains.d1", c.d1);
-    c.d2 = Parser::number(v, "gains.d2", c.d2);
-    if (v.count("epsilon")) c.epsilon = Parser::number(v, "epsilon", 0);
-    if (v.count("gravity")) c.gravity = Parser::number(v, "gravity", 1);
-    c.b0 = Parser::number(v, "b0", c.b0);
     c.saturation = Parser::str(v, "saturation", c.saturation);
-    c.c0 = Parser::number(v, "c0", c.c0);
-    c.D1 = Parser::number(v, "D1", c.D1);
-    c.D2 = Parser::number(v, "D2", c.D2);
-    c.K = Parser::number(v, "K", c.K);
     c.repulsion = Parser::str(v, "repulsion", c.repulsion);
     c.deflection = Parser::str(v, "deflection", c.deflection);
     const double g = c.gravity.value_or(sc.model.gravity);
@@ -323,29 +380,16 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
     }
     auto& is = sc.initial_state;
     is.coordinates = any_cg ? Coordinates::centre_of_gravity : Coordinates::control_point;
-    const char** names = any_cg ? cg : cp;
-    for (int i = 0; i < 4; ++i) is.values[i] = Parser::number(v, names[i], 0.0);
-    is.values[4] = Parser::number(v, "theta", 0.0);
-    is.values[5] = Parser::number(v, "omega", 0.0);
+    assign_numbers(sc, "initial_state", v);
   }
   {  // simulation
     YAML::Node n = root["simulation"];
     const ComponentSpec& spec = *find_component("simulation", "");
     const auto v = P.validate(n, "simulation", spec);
     auto& o = sc.simulation.options;
-    o.duration = Parser::number(v, "duration", o.duration);
-    o.sample_period = Parser::number(v, "sample_period", o.sample_period);
+    assign_numbers(sc, "simulation", v);
     o.integrator = Parser::str(v, "integrator", "dopri5") == "rk4" ? Integrator::rk4 : Integrator::dopri5;
-    o.rtol = Parser::number(v, "rtol", o.rtol);
-    o.atol = Parser::number(v, "atol", o.atol);
-    o.initial_step = Parser::number(v, "initial_step", o.initial_step);
-    o.max_step = Parser::number(v, "max_step", o.max_step);
-    o.fixed_step = Parser::number(v, "fixed_step", o.fixed_step);
-    o.control_rate = Parser::number(v, "control_rate", o.control_rate);
-    o.max_steps = static_cast<std::size_t>(Parser::number(v, "max_steps", 1e7));
-    o.divergence_threshold = Parser::number(v, "divergence_threshold", o.divergence_threshold);
     if (v.count("locate_events")) o.locate_events = v.at("locate_events").as<bool>();
-    sc.simulation.settle_tolerance = Parser::number(v, "settle_tolerance", 0.05);
     if (o.sample_period > o.duration)
       P.fail(v.count("sample_period") ? v.at("sample_period") : n, "simulation.sample_period",
              "expected a number <= simulation.duration");
@@ -354,55 +398,6 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
   em << root;
   sc.resolved_yaml = em.c_str();
   return sc;
-}
-
-using NumberSetter = void (*)(Scenario&, double);
-
-struct NumericKey {
-  const char* key;
-  NumberSetter set;
-};
-
-const std::vector<NumericKey>& numeric_keys() {
-  static const std::vector<NumericKey> keys = {
-      {"model.gravity", [](Scenario& s, double v) { s.model.gravity = v; }},
-      {"model.epsilon", [](Scenario& s, double v) { s.model.epsilon = v; }},
-      {"controller.weight_ratio", [](Scenario& s, double v) { s.controller.weight_ratio = v; }},
-      {"controller.gains.c11", [](Scenario& s, double v) { s.controller.c11 = v; }},
-      {"controller.gains.c12", [](Scenario& s, double v) { s.controller.c12 = v; }},
-      {"controller.gains.c21", [](Scenario& s, double v) { s.controller.c21 = v; }},
-      {"controller.gains.c22", [](Scenario& s, double v) { s.controller.c22 = v; }},
-      {"controller.gains.d1", [](Scenario& s, double v) { s.controller.d1 = v; }},
-      {"controller.gains.d2", [](Scenario& s, double v) { s.controller.d2 = v; }},
-      {"controller.epsilon", [](Scenario& s, double v) { s.controller.epsilon = v; }},
-      {"controller.gravity", [](Scenario& s, double v) { s.controller.gravity = v; }},
-      {"controller.b0", [](Scenario& s, double v) { s.controller.b0 = v; }},
-      {"controller.c0", [](Scenario& s, double v) { s.controller.c0 = v; }},
-      {"controller.D1", [](Scenario& s, double v) { s.controller.D1 = v; }},
-      {"controller.D2", [](Scenario& s, double v) { s.controller.D2 = v; }},
-      {"controller.K", [](Scenario& s, double v) { s.controller.K = v; }},
-      {"initial_state.lambda_x", [](Scenario& s, double v) { s.initial_state.values[0] = v; }},
-      {"initial_state.sigma_x", [](Scenario& s, double v) { s.initial_state.values[1] = v; }},
-      {"initial_state.lambda_y", [](Scenario& s, double v) { s.initial_state.values[2] = v; }},
-      {"initial_state.sigma_y", [](Scenario& s, double v) { s.initial_state.values[3] = v; }},
-      {"initial_state.x", [](Scenario& s, double v) { s.initial_state.values[0] = v; }},
-      {"initial_state.vx", [](Scenario& s, double v) { s.initial_state.values[1] = v; }},
-      {"initial_state.y", [](Scenario& s, double v) { s.initial_state.values[2] = v; }},
-      {"initial_state.vy", [](Scenario& s, double v) { s.initial_state.values[3] = v; }},
-      {"initial_state.theta", [](Scenario& s, double v) { s.initial_state.values[4] = v; }},
-      {"initial_state.omega", [](Scenario& s, double v) { s.initial_state.values[5] = v; }},
-  };
-  return keys;
-}
-
-const ParamSpec* spec_of(const std::string& key) {
-  const auto dot = key.find('.');
-  if (dot == std::string::npos) return nullptr;
-  const std::string section = key.substr(0, dot), rest = key.substr(dot + 1);
-  for (const auto& c : component_specs())
-    if (c.section == section)
-      if (const ParamSpec* p = c.find(rest)) return p;
-  return nullptr;
 }
 
 }  // namespace
