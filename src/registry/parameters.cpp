@@ -43,43 +43,25 @@ ParamSpec text(std::string key, std::string meaning) {
   return p;
 }
 
+/// A required top-level section of a scenario file.
+ParamSpec section(std::string key, std::string meaning) {
+  ParamSpec p;
+  p.key = std::move(key);
+  p.kind = ParamKind::text;
+  p.meaning = std::move(meaning);
+  p.required = true;
+  return p;
+}
+
 std::vector<ComponentSpec> build() {
   std::vector<ComponentSpec> v;
   v.push_back({"scenario", "", "Top-level keys of a scenario file.", "",
                {text("name", "short name of the scenario"),
                 text("description", "what the scenario shows"),
-                [] {
-                  ParamSpec p;
-                  p.key = "model";
-                  p.kind = ParamKind::text;
-                  p.meaning = "the plant (section)";
-                  p.required = true;
-                  return p;
-                }(),
-                [] {
-                  ParamSpec p;
-                  p.key = "controller";
-                  p.kind = ParamKind::text;
-                  p.meaning = "the controller (section)";
-                  p.required = true;
-                  return p;
-                }(),
-                [] {
-                  ParamSpec p;
-                  p.key = "initial_state";
-                  p.kind = ParamKind::text;
-                  p.meaning = "the initial state (section)";
-                  p.required = true;
-                  return p;
-                }(),
-                [] {
-                  ParamSpec p;
-                  p.key = "simulation";
-                  p.kind = ParamKind::text;
-                  p.meaning = "integration and output (section)";
-                  p.required = true;
-                  return p;
-                }()}});
+                section("model", "the plant (section)"),
+                section("controller", "the controller (section)"),
+                section("initial_state", "the initial state (section)"),
+                section("simulation", "integration and output (section)")}});
   v.push_back({"model", "pvtol",
                "Planar VTOL rigid body in CG coordinates with input coupling eps. State: x, y [m], "
                "vx, vy [m/s], theta [rad], omega [rad/s]; inputs u1 [m/s^2] (thrust per unit "
