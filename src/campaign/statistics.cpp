@@ -95,12 +95,17 @@ class OrderStatistics {
       // decide per target: collect (few values in bracket) or histogram
       std::vector<std::vector<double>> hist(targets.size());
       std::vector<double> in_bracket(targets.size(), 0.0), below(targets.size(), 0.0);
+      std::vector<double> bmin(targets.size(), INFINITY), bmax(targets.size(), -INFINITY);
       pass([&](std::size_t g, double x) {
         for (std::size_t k = 0; k < targets.size(); ++k) {
           Target& t = targets[k];
           if (t.done || t.group != g) continue;
           if (x <= t.lo) below[k] += 1;  // exact count, independent of bucket rounding
-          else if (x <= t.hi) in_bracket[k] += 1;
+          else if (x <= t.hi) {
+            in_bracket[k] += 1;
+            bmin[k] = std::min(bmin[k], x);
+            bmax[k] = std::max(bmax[k], x);
+          }
         }
       });
       for (std::size_t k = 0; k < targets.size(); ++k) {
@@ -112,6 +117,12 @@ class OrderStatistics {
           t.hi = t.hi0;                                                // whole range
           t.below = 0;
           in_bracket[k] = -1;  // histogram nothing this pass
+        } else if (bmin[k] == bmax[k]) {  // the bracket holds one value, however many ties
+          t.value = bmin[k];
+          t.done = true;
+        } else {  // tighten the bracket to the values in it (exact: none lies in between)
+          t.lo = std::nextafter(bmin[k], -INFINITY);
+          t.hi = bmax[k];
         }
       }
       pass([&](std::size_t g, double x) {
@@ -143,7 +154,7 @@ class OrderStatistics {
         const double width = (t.hi - t.lo) / kBuckets;
         for (int b = 0; b < kBuckets; ++b) {
           if (acc + hist[k][b] > t.rank) {
-            const double nlo = t.lo + width * b, nhi = (b + 1 == kBuckets) ? t.hi : t.lo + width * (b + 1);
+            const double nlo = edge(t, b), nhi = edge(t, b + 1);
             t.below = acc;
             t.lo = nlo;
             t.hi = nhi;
@@ -160,10 +171,17 @@ class OrderStatistics {
   }
 
  private:
+  /// Bucket b is (edge(b), edge(b + 1)]: the same edges bound the next bracket, so that its
+  /// count is the bucket's exactly.
+  static double edge(const Target& t, int b) {
+    return b >= kBuckets ? t.hi : t.lo + (t.hi - t.lo) * (double(b) / kBuckets);
+  }
   static int bucket(const Target& t, double x) {
     const double f = (x - t.lo) / (t.hi - t.lo);
-    int b = static_cast<int>(std::ceil(f * kBuckets)) - 1;
-    return std::clamp(b, 0, kBuckets - 1);
+    int b = std::clamp(static_cast<int>(std::ceil(f * kBuckets)) - 1, 0, kBuckets - 1);
+    while (b > 0 && x <= edge(t, b)) --b;
+    while (b + 1 < kBuckets && x > edge(t, b + 1)) ++b;
+    return b;
   }
 };
 
