@@ -48,6 +48,7 @@ import math
 import os
 import re
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -163,6 +164,14 @@ def main() -> None:
     campaign = Path(args.campaign)
     p = campaign_parameters(campaign)
     out = Path(args.output_dir or tempfile.mkdtemp(prefix="compare_scipy_"))
+    try:
+        compare(args, campaign, p, out)
+    finally:
+        if not args.output_dir:
+            shutil.rmtree(out, ignore_errors=True)
+
+
+def compare(args, campaign: Path, p: dict, out: Path) -> None:
 
     # the best of --repeat runs each way (the machine may be shared: CPU time is the fairer clock)
     wall = cpu = math.inf
