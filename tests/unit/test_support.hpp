@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "vtolkit/control/any_thrust_law.hpp"
+#include "vtolkit/control/any_virtual_control.hpp"
 #include "vtolkit/control/cascade_controller.hpp"
 #include "vtolkit/control/plain_virtual_control.hpp"
 #include "vtolkit/control/sampled_controller.hpp"
@@ -26,10 +27,21 @@
 #include "vtolkit/sim/simulate.hpp"
 
 // ---- AutoDiffScalar support -------------------------------------------------------------------
-// The core calls floor (angle wrapping) and isfinite (SampledController) through ADL. Eigen's
-// AutoDiffScalar defines neither; these are the obvious definitions (floor is piecewise constant,
-// so its derivative is zero wherever it is differentiable).
+// The core calls floor (angle wrapping), isfinite (SampledController) and atan (arctan saturation
+// of Chapter 4) through ADL. Eigen's AutoDiffScalar defines none of them; these are the obvious
+// definitions (floor is piecewise constant, so its derivative is zero wherever it is
+// differentiable; atan' = 1/(1 + x^2)).
 namespace Eigen {
+template <class D>
+AutoDiffScalar<typename internal::remove_all<D>::type::PlainObject> atan(
+    const AutoDiffScalar<D>& a) {
+  using std::atan;
+  using R = typename internal::remove_all<D>::type::PlainObject;
+  const auto x = a.value();
+  R d = a.derivatives();
+  d *= 1 / (1 + x * x);
+  return AutoDiffScalar<R>(atan(x), d);
+}
 template <class D>
 AutoDiffScalar<typename internal::remove_all<D>::type::PlainObject> floor(
     const AutoDiffScalar<D>& a) {
@@ -156,6 +168,37 @@ inline Loop make_loop(const LawSpec& spec, const Config& c = {}) {
 template <class S, class T>
 PvtolState<S> cast_state(const PvtolState<T>& s) {
   return {S(s.x), S(s.vx), S(s.y), S(s.vy), S(s.theta), S(s.omega)};
+}
+
+// ---- Chapter 4 virtual controls ----------------------------------------------------------------
+template <class S>
+using Controller4 = CascadeController<S, AnyVirtualControl<S>, AnyThrustLaw<S>>;
+
+/// Saturated (4.14) with each saturation (0-2) and added dynamics (4.18)-(4.23) with the thesis
+/// profile (3), the inverse repulsion profile (4) and no deflection (5); thesis constants.
+constexpr int kVirtualVariants = 6;
+inline const char* virtual_name(int which) {
+  const char* names[] = {"saturated tanh",  "saturated algebraic", "saturated arctan",
+                         "dynamic thesis", "dynamic inverse",     "dynamic no deflection"};
+  return names[which];
+}
+
+template <class S>
+AnyVirtualControl<S> make_virtual(int which) {
+  AnyVirtualControl<S> v;
+  if (which < 3) {
+    SaturatedVirtualControl<S> sat;
+    sat.saturation = which == 0 ? SaturationKind::tanh
+                     : which == 1 ? SaturationKind::algebraic
+                                  : SaturationKind::arctan;
+    v.part = sat;
+  } else {
+    DynamicVirtualControl<S> dyn;
+    if (which == 4) dyn.repulsion = RepulsionProfile::inverse;
+    if (which == 5) dyn.deflection = DeflectionProfile::none;
+    v.part = dyn;
+  }
+  return v;
 }
 
 // ---- states -------------------------------------------------------------------------------------
