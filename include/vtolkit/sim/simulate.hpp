@@ -106,16 +106,36 @@ auto switching_of(const System& sys, const State& x) noexcept {
   else return std::array<double, 0>{};
 }
 
+/// Whether a controller output is usable: finite inputs. A loop's Output may say so itself
+/// (`finite()`, for the 6DOF loops); otherwise its u1 and u2 are checked (the PVTOL loops).
+template <class Output>
+bool output_finite(const Output& out) noexcept {
+  if constexpr (requires { out.finite(); }) return out.finite();
+  else return std::isfinite(out.u1) && std::isfinite(out.u2);
+}
+
+/// Right-hand side with the inputs of `held` held (sampled-data mode). A loop either takes the
+/// whole output (`held_derivative(x, dx, out)`) or, as the PVTOL loops do, its u1 and u2.
 template <class Loop>
 struct HeldSystem {
   const Loop* loop;
   std::size_t* count;
-  double u1, u2;
+  const typename Loop::Output* held;
   void operator()(const typename Loop::State& x, typename Loop::State& dx, double) const {
     ++*count;
-    loop->held_derivative(x, dx, {u1, u2});
+    if constexpr (requires { loop->held_derivative(x, dx, *held); }) loop->held_derivative(x, dx, *held);
+    else loop->held_derivative(x, dx, {held->u1, held->u2});
   }
 };
+
+/// The controller memory after one sample (SampledController rules): with the k2 branch snapped
+/// to the k2 just used for the cascade, by Euler otherwise.
+template <class Memory, class Output>
+Memory advanced_memory(const Memory& m, const Output& out, double dt) noexcept {
+  if constexpr (requires { m.advanced(out.memory_rate, dt, out.diag.k2); })
+    return m.advanced(out.memory_rate, dt, out.diag.k2);
+  else return m.advanced(out.memory_rate, dt);
+}
 
 /// Integrate `sys` from (x, t0) to t1, calling on_sample(t, x) at every sample time in (t0, t1]
 /// (and on_step(t, x) at each accepted step). Returns false on failure, with report filled.
@@ -290,7 +310,7 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
         r.t_end = t;
         return false;
       }
-      if (!std::isfinite(out.u1) || !std::isfinite(out.u2)) {
+      if (!detail::output_finite(out)) {
         r.status = RunStatus::diverged;
         r.t_end = t;
         return false;
@@ -301,7 +321,7 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
     auto step = [&](double t, const State& xs) { on_step(t, xs, last); };  // after check(t, xs)
     {
       const Output out0 = loop.control(x);
-      if (out0.singular || !std::isfinite(out0.u1) || !std::isfinite(out0.u2)) {
+      if (out0.singular || !detail::output_finite(out0)) {
         rep.status = out0.singular ? RunStatus::singular : RunStatus::diverged;
         return rep;
       }
@@ -332,7 +352,7 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
   while (true) {
     const double tk = std::min(static_cast<double>(k) * dt_c, o.duration);
     held = loop.control(x);
-    if (held.singular || !std::isfinite(held.u1) || !std::isfinite(held.u2)) {
+    if (held.singular || !detail::output_finite(held)) {
       rep.status = held.singular ? RunStatus::singular : RunStatus::diverged;
       rep.t_end = tk;
       return rep;
@@ -344,10 +364,10 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
     }
     if (tk >= o.duration) break;
     // advance the controller memory by one sample (SampledController rules)
-    const auto mem = Loop::memory(x).advanced(held.memory_rate, dt_c, held.diag.k2);
+    const auto mem = detail::advanced_memory(Loop::memory(x), held, dt_c);
     mem.write(x.begin() + Loop::memory_offset);
     const double tk1 = std::min(static_cast<double>(k + 1) * dt_c, o.duration);
-    detail::HeldSystem<Loop> sys{&loop, &rep.rhs_evaluations, held.u1, held.u2};
+    detail::HeldSystem<Loop> sys{&loop, &rep.rhs_evaluations, &held};
     if (!detail::integrate_segment(sys, x, tk, tk1, o, clock, sample, step, check, rep)) return rep;
     ++k;
   }
