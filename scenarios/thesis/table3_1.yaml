@@ -7,7 +7,9 @@ description: >
   k2 on the principal branch of atan2 at t = 0.
 scenario: fig3_6.yaml
 set:
-  simulation: {duration: 40, sample_period: 0.05, rtol: 1.0e-9, atol: 1.0e-9}
+  # sample_period only affects peaks and settling times (read on this grid and at the accepted
+  # steps); the costs are integrated with the plant and do not depend on it (tests/regression).
+  simulation: {duration: 40, sample_period: 0.2, rtol: 1.0e-9, atol: 1.0e-9}
 controllers:
   conventional: {thrust_law: conventional}
   modified-nonnegative: {thrust_law: modified-nonnegative}

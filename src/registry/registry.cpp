@@ -1,6 +1,7 @@
 #include "registry/registry.hpp"
 
 #include <stdexcept>
+#include <type_traits>
 
 #include "vtolkit/sim/pvtol_closed_loop.hpp"
 
@@ -95,23 +96,35 @@ std::vector<std::string> pvtol_columns(const ControllerConfig& c) {
   return cols;
 }
 
-RunResult run_scenario(const Scenario& s, bool record_series) {
-  if (s.model.type != "pvtol" || s.controller.type != "cascade")
-    throw std::invalid_argument("no runner for model " + s.model.type + " with controller " +
-                                s.controller.type);
-  using Loop = PvtolClosedLoop<PvtolCascade>;
-  Loop loop{make_pvtol(s.model), make_pvtol_cascade(s.controller, s.model)};
-  Loop::State x = loop.initial_state(initial_cg_state(s));
+namespace {
+
+/// The run of one statically typed cascade. run_scenario dispatches on the virtual control once,
+/// so the closed loop's right-hand side has no per-stage dispatch for it (and the plain and
+/// saturated parts carry no added-dynamics memory), which measured about 30% of a registry
+/// controller evaluation.
+template <class VirtualControl>
+RunResult run_typed(const Scenario& s, bool record_series) {
+  using Controller = CascadeController<double, VirtualControl, AnyThrustLaw<double>>;
+  using Loop = PvtolClosedLoop<Controller>;
+  const PvtolCascade any = make_pvtol_cascade(s.controller, s.model);
+  Controller controller;
+  controller.virtual_control = std::get<VirtualControl>(any.virtual_control.part);
+  controller.thrust_law = any.thrust_law;
+  controller.attitude = any.attitude;
+  controller.gravity = any.gravity;
+  controller.epsilon = any.epsilon;
+  Loop loop{make_pvtol(s.model), controller};
+  typename Loop::State x = loop.initial_state(initial_cg_state(s));
 
   RunResult r;
   if (record_series) r.series.columns = pvtol_columns(s.controller);
-  const bool cured = s.controller.virtual_control != "plain";
-  const bool dynamic = s.controller.virtual_control == "dynamic";
+  constexpr bool cured = !std::is_same_v<VirtualControl, PlainVirtualControl<double>>;
+  constexpr bool dynamic = std::is_same_v<VirtualControl, DynamicVirtualControl<double>>;
   const TranslationalGains<double> gains{s.controller.c11, s.controller.c12, s.controller.c21,
                                          s.controller.c22};
   MetricsAccumulator acc(s.simulation.settle_tolerance);
   auto& data = r.series.data;
-  auto on_sample = [&](double t, const Loop::State& xs, const Loop::Output& out) {
+  auto on_sample = [&](double t, const typename Loop::State& xs, const typename Loop::Output& out) {
     const PvtolState<double> cg = Loop::plant_state(xs);
     const ControlPointState<double> p = loop.control_point(xs);
     const double mu = Loop::mu_norm(p);
@@ -123,23 +136,36 @@ RunResult run_scenario(const Scenario& s, bool record_series) {
                           out.u2, d.u1_bar,   d.k1,      d.k2,       d.k2_dot,   d.k2_ddot,
                           d.zeta1, d.zeta2,   d.psi_norm, d.a_d.x(), d.a_d.y(),  mu};
     data.insert(data.end(), std::begin(row), std::end(row));
-    if (cured) {
+    if constexpr (cured) {
       const Vec2<double> a = gains.apply(Vec2<double>(p.lambda_x, p.lambda_y),
                                          Vec2<double>(p.sigma_x, p.sigma_y));
       data.insert(data.end(), {a.x(), a.y()});
     }
-    if (dynamic) {
+    if constexpr (dynamic) {
       const auto m = Loop::memory(xs).virtual_control;
       data.insert(data.end(), {m.delta.x(), m.delta.y(), m.delta_dot.x(), m.delta_dot.y()});
     }
   };
-  auto on_step = [&](double, const Loop::State& xs, const Loop::Output& out) {
+  auto on_step = [&](double, const typename Loop::State& xs, const typename Loop::Output& out) {
     acc.point(Loop::mu_norm(loop.control_point(xs)), out.u1, out.u2, out.diag.psi_norm);
   };
   r.report = simulate(loop, x, s.simulation.options, on_sample, on_step);
   const int c = Loop::cost_offset;
   r.metrics = acc.finish(x[c], x[c + 1], x[c + 2], r.report.status == RunStatus::ok);
   return r;
+}
+
+}  // namespace
+
+RunResult run_scenario(const Scenario& s, bool record_series) {
+  if (s.model.type != "pvtol" || s.controller.type != "cascade")
+    throw std::invalid_argument("no runner for model " + s.model.type + " with controller " +
+                                s.controller.type);
+  if (s.controller.virtual_control == "plain")
+    return run_typed<PlainVirtualControl<double>>(s, record_series);
+  if (s.controller.virtual_control == "saturated")
+    return run_typed<SaturatedVirtualControl<double>>(s, record_series);
+  return run_typed<DynamicVirtualControl<double>>(s, record_series);
 }
 
 }  // namespace vtolkit::app

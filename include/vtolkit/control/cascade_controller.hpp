@@ -19,6 +19,7 @@
 
 #include "vtolkit/control/attitude_backstepping.hpp"
 #include "vtolkit/control/thrust_inversion.hpp"
+#include "vtolkit/math/inline.hpp"
 #include "vtolkit/models/control_point.hpp"
 
 namespace vtolkit {
@@ -105,6 +106,19 @@ struct CascadeController {
 
   /// The same with c = cos(theta), s = sin(theta) supplied by a caller that already has them.
   Output compute(const ControlPointState<S>& p, const Memory& mem, S c, S s) const noexcept {
+    return evaluate<true>(p, mem, c, s);
+  }
+
+  /// Only what the closed loop integrates: u1, u2, the memory rate and the singular flag (the
+  /// diagnostics are left at zero). Same arithmetic as compute() for those outputs.
+  Output compute_inputs(const ControlPointState<S>& p, const Memory& mem, S c, S s) const noexcept {
+    return evaluate<false>(p, mem, c, s);
+  }
+
+ private:
+  template <bool kDiagnostics>
+  VTOLKIT_ALWAYS_INLINE Output evaluate(const ControlPointState<S>& p, const Memory& mem, S c,
+                                        S s) const noexcept {
     Output out;
     CascadeDiagnostics<S>& d = out.diag;
     const Vec2<S> lambda(p.lambda_x, p.lambda_y), sigma(p.sigma_x, p.sigma_y);
@@ -125,7 +139,7 @@ struct CascadeController {
     const Vec2<S> a_d_ddot = virtual_control.accel(lambda, sigma, a, a_dot, a_d, a_d_dot, vm);
     // 2. inversion
     const DesiredThrustAttitude<S> k =
-        invert_thrust_attitude(F, a_d_dot, a_d_ddot, mem.k2_ref, gravity);
+        invert_thrust_attitude<S, kDiagnostics>(F, a_d_dot, a_d_ddot, mem.k2_ref, gravity);
     // 4. attitude backstepping
     const RollBacksteppingResult<S> roll =
         attitude.compute(p.theta, p.omega, k.k2, k.k2_dot, k.k2_ddot);
@@ -135,6 +149,7 @@ struct CascadeController {
     out.singular = k.singular;
     out.memory_rate.k2_ref = k.k2_dot;
     out.memory_rate.virtual_control = virtual_control.memory_rate(a, a_dot, a_d, a_d_dot, vm);
+    if constexpr (!kDiagnostics) return out;
 
     d.k1 = k.k1;
     d.k1_dot = k.k1_dot;
@@ -151,6 +166,8 @@ struct CascadeController {
     d.u1_bar_dot = u_bar_dot;
     return out;
   }
+
+ public:
 
   /// Switching functions of the parts: a sign change between two accepted steps marks a
   /// discontinuity of the right-hand side (the non-negative clamp engaging, the added-dynamics

@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "vtolkit/math/angle.hpp"
+#include "vtolkit/math/inline.hpp"
 #include "vtolkit/math/vec2.hpp"
 
 namespace vtolkit {
@@ -34,8 +35,10 @@ inline const S kSingularForce = S(1e-12);
 
 /// Desired thrust and roll from F = a_d - g_vec and its first two derivatives. The branch of k2
 /// is the one nearest `k2_reference` (continuous unwrapping, footnote to section 3.3.2).
-template <class S>
-DesiredThrustAttitude<S> invert_thrust_attitude(const Vec2<S>& F, const Vec2<S>& F_dot,
+/// kWithThrust = false skips k1 and k1' (a square root and a division), which the roll law does
+/// not need: the closed-loop right-hand side uses that form.
+template <class S, bool kWithThrust = true>
+VTOLKIT_ALWAYS_INLINE DesiredThrustAttitude<S> invert_thrust_attitude(const Vec2<S>& F, const Vec2<S>& F_dot,
                                                 const Vec2<S>& F_ddot, S k2_reference,
                                                 S gravity) noexcept {
   using std::atan2;
@@ -43,8 +46,8 @@ DesiredThrustAttitude<S> invert_thrust_attitude(const Vec2<S>& F, const Vec2<S>&
   DesiredThrustAttitude<S> r;
   const S X = F.x(), Y = F.y();
   const S k1_sq = X * X + Y * Y;
-  r.k1 = sqrt(k1_sq);                                              // (3.19)
-  r.singular = !(r.k1 > kSingularForce<S> * gravity);
+  if constexpr (kWithThrust) r.k1 = sqrt(k1_sq);                  // (3.19)
+  r.singular = !(k1_sq > (kSingularForce<S> * gravity) * (kSingularForce<S> * gravity));
   r.k2 = unwrap_near(S(atan2(-X, Y)), k2_reference);               // (3.20)
   const S n = X * F_dot.y() - F_dot.x() * Y;
   const S n_dot = X * F_ddot.y() - F_ddot.x() * Y;
@@ -52,7 +55,7 @@ DesiredThrustAttitude<S> invert_thrust_attitude(const Vec2<S>& F, const Vec2<S>&
   const S inv_k1_sq = S(1) / k1_sq;
   r.k2_dot = n * inv_k1_sq;                                        // (3.26)
   r.k2_ddot = (n_dot - S(2) * n * m * inv_k1_sq) * inv_k1_sq;      // (3.27)
-  r.k1_dot = m / r.k1;                                             // (3.36)
+  if constexpr (kWithThrust) r.k1_dot = m / r.k1;                 // (3.36)
   return r;
 }
 

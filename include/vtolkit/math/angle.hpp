@@ -4,6 +4,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "vtolkit/math/inline.hpp"
+
 namespace vtolkit {
 
 /// The number pi in the scalar type S. `const`, not `constexpr`: S may be a non-literal class type
@@ -13,7 +15,7 @@ inline const S kPi = S(3.14159265358979323846264338327950288L);
 
 /// Wrap an angle to (-pi, pi].
 template <class S>
-S wrap_to_pi(S a) noexcept {
+VTOLKIT_ALWAYS_INLINE S wrap_to_pi(S a) noexcept {
   using std::floor;
   const S two_pi = S(2) * kPi<S>;
   if constexpr (std::is_floating_point_v<S>) {
@@ -38,7 +40,7 @@ S wrap_to_pi(S a) noexcept {
 /// closed loop the reference is integrated controller memory (see CascadeController), which
 /// makes the branch a function of state rather than of the integrator's step history.
 template <class S>
-S unwrap_near(S principal, S reference) noexcept {
+VTOLKIT_ALWAYS_INLINE S unwrap_near(S principal, S reference) noexcept {
   return reference + wrap_to_pi(S(principal - reference));  // S(): no expression-template S
 }
 

@@ -79,8 +79,12 @@ struct PvtolClosedLoop {
     using std::sin;
     const PvtolState<S> cg = plant_state(x);
     const S c = cos(cg.theta), s = sin(cg.theta);
-    const Output out =
-        controller.compute(to_control_point(cg, controller.epsilon, c, s), memory(x), c, s);
+    const ControlPointState<S> p = to_control_point(cg, controller.epsilon, c, s);
+    Output out;
+    if constexpr (requires { controller.compute_inputs(p, memory(x), c, s); })
+      out = controller.compute_inputs(p, memory(x), c, s);  // no diagnostics: not integrated
+    else
+      out = controller.compute(p, memory(x), c, s);
     plant_rates(cg, c, s, dx, {out.u1, out.u2});
     out.memory_rate.write(dx.begin() + memory_offset);
   }
