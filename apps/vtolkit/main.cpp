@@ -23,6 +23,7 @@
 #include "io/run_output.hpp"
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
+#include "registry/vtol6_registry.hpp"
 #include "reproduce/reproduce.hpp"
 
 namespace {
@@ -144,8 +145,16 @@ int cmd_list() {
       std::cout << "Scenario files are YAML with the sections below (vtolkit run FILE).\n";
       continue;
     }
-    std::cout << "\n" << c.section << (c.name.empty() ? "" : ": type " + c.name) << "\n  "
-              << c.summary << "\n";
+    // header "section: type NAME (model.type M1 | M2)"; sections without a type key show only
+    // the models they apply to
+    const bool typed = c.section == "model" || c.section == "controller";
+    std::cout << "\n" << c.section << (c.name.empty() || !typed ? "" : ": type " + c.name);
+    if (!c.models.empty()) {
+      std::cout << (typed ? " (model.type " : ": model.type ");
+      for (std::size_t i = 0; i < c.models.size(); ++i) std::cout << (i ? " | " : "") << c.models[i];
+      std::cout << (typed ? ")" : "");
+    }
+    std::cout << "\n  " << c.summary << "\n";
     if (!c.thesis.empty()) std::cout << "  thesis: " << c.thesis << "\n";
     for (const auto& p : c.params) {
       std::string def = p.required ? "(required)" : "default " + p.default_text;
@@ -169,6 +178,13 @@ int cmd_list() {
                "control):\n  ";
   const auto cols = pvtol_columns(dyn);
   for (std::size_t i = 0; i < cols.size(); ++i) std::cout << (i ? "," : "") << cols[i];
+  std::cout << "\n\nCSV columns of a PVTOL feedback-linearisation run:\n  ";
+  const auto fl = pvtol_feedback_columns();
+  for (std::size_t i = 0; i < fl.size(); ++i) std::cout << (i ? "," : "") << fl[i];
+  std::cout << "\n\nCSV columns of a 6DOF run (vtol6, symmetric-vtol; SI units: m, m/s, rad, rad/s, N, "
+               "N m; T_x, T_y = E tau; T_z_bar = Tz - m c (wx^2 + wy^2)):\n  ";
+  const auto v6 = vtol6_columns();
+  for (std::size_t i = 0; i < v6.size(); ++i) std::cout << (i ? "," : "") << v6[i];
   std::cout << "\n";
   return 0;
 }

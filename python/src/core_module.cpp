@@ -26,6 +26,7 @@
 #include "io/run_output.hpp"
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
+#include "registry/vtol6_registry.hpp"
 #include "reproduce/reproduce.hpp"
 #include "scenario/scenario.hpp"
 
@@ -496,7 +497,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("columns",
         [](const std::string& kind, const std::string& text, const std::string& source,
            const std::vector<std::string>& sets) {
-          return pvtol_columns(load_without_gil(kind, text, source, sets).controller);
+          return run_columns(load_without_gil(kind, text, source, sets));
         },
         py::arg("kind"), py::arg("text"), py::arg("source"), py::arg("sets"),
         "CSV column names of a run of this scenario");

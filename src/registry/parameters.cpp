@@ -70,6 +70,34 @@ std::vector<ComponentSpec> build() {
                {positive("gravity", "1.0", "m/s^2", "gravitational acceleration g (1 = normalised)"),
                 nonnegative("epsilon", "0.0", "m",
                             "input coupling eps: lateral force per unit roll control")}});
+  v.push_back({"model", "vtol6",
+               "General 6DOF VTOL rigid body: primary thrust Tz along the body z axis, control torque "
+               "tau, body force E tau of a lateral force acting a distance l below the CG. State: "
+               "x, y, z [m], vx, vy, vz [m/s], attitude (quaternion; roll, pitch, yaw [rad] of Rx Ry Rz), "
+               "body rates omega_x, omega_y, omega_z [rad/s]; inputs Tz [N], tau [N m].",
+               "(2.30) with the weight m g Ez, I (2.35), E (2.38) (the force below the CG, as (2.43))",
+               {positive("mass", "1.0", "kg", "vehicle mass m"),
+                positive("gravity", "9.81", "m/s^2", "gravitational acceleration g"),
+                positive("inertia.xx", "0.02", "kg m^2", "principal moment Ixx"),
+                positive("inertia.yy", "0.02", "kg m^2", "principal moment Iyy"),
+                positive("inertia.zz", "0.01", "kg m^2", "principal moment Izz"),
+                num("eccentricity", "0.1", "m",
+                    "l of E (2.38): the lateral force acts l below the CG (< 0: above, as (2.36); 0: "
+                    "no coupling)"),
+                nonnegative("quaternion_gain", "1.0", "1/s",
+                            "re-normalisation gain k of q' = q (0, Omega)/2 + k (1 - |q|^2) q")}});
+  v.push_back({"model", "symmetric-vtol",
+               "Symmetric (ducted-fan) VTOL: Ixx = Iyy, lateral thrusts Tx, Ty a distance l below the "
+               "CG, primary thrust Tz, yaw torque tau_z. State as vtol6; inputs Tx, Ty, Tz [N], tau_z "
+               "[N m]. Control point c = Ixx/(m l) ahead of the CG on the thrust axis.",
+               "(2.43)-(2.44) (E corrected), control point (2.46)-(2.48) (T_bar = Tz - m c (wx^2+wy^2))",
+               {positive("mass", "1.0", "kg", "vehicle mass m"),
+                positive("gravity", "9.81", "m/s^2", "gravitational acceleration g"),
+                positive("inertia.xx", "0.02", "kg m^2", "principal moment Ixx = Iyy"),
+                positive("inertia.zz", "0.01", "kg m^2", "principal moment Izz"),
+                positive("eccentricity", "0.1", "m", "l: Tx, Ty act a distance l below the CG"),
+                nonnegative("quaternion_gain", "1.0", "1/s",
+                            "re-normalisation gain k of q' = q (0, Omega)/2 + k (1 - |q|^2) q")}});
   v.push_back(
       {"controller", "cascade",
        "Cascade: virtual control -> inversion (k1, k2) -> thrust law -> roll backstepping.",
@@ -106,6 +134,27 @@ std::vector<ComponentSpec> build() {
         nonnegative("epsilon", "model.epsilon", "m",
                     "coupling assumed by the controller (model mismatch studies)"),
         positive("gravity", "model.gravity", "m/s^2", "g assumed by the controller")}});
+  v.back().models = {"pvtol"};
+  v.push_back(
+      {"controller", "feedback-linearisation",
+       "Input-output feedback linearisation at the CG, the non-minimum-phase baseline: outputs "
+       "(x, y, z, yaw) [6DOF] or (x, y) [PVTOL, eps > 0] follow x'' = -kp (x - target) - kd x' "
+       "exactly; the attitude follows the unstable zero dynamics. Inverts the model exactly. "
+       "6DOF yaw: linearise (psi is an output; singular at pitch +-pi/2) | damp (tau_z = -k wz, "
+       "outputs x, y, z only, regular everywhere: Fig. 2.7).",
+       "(2.31)-(2.34), zero dynamics (2.39)-(2.42) corrected; PVTOL: static, det = -eps",
+       {num("target.x", "0", "m", "set-point of x"),
+        num("target.y", "0", "m", "set-point of y (PVTOL: the vertical)"),
+        num("target.z", "0", "m", "set-point of z (6DOF)"),
+        num("target.yaw", "0", "rad", "set-point of yaw psi (6DOF, yaw: linearise)"),
+        positive("gains.kp", "1.0", "1/s^2", "position gain of the linear design (2.34)"),
+        positive("gains.kd", "2.0", "1/s", "velocity gain of the linear design (2.34)"),
+        positive("gains.yaw_kp", "1.0", "1/s^2", "yaw gain (6DOF, yaw: linearise)"),
+        positive("gains.yaw_kd", "2.0", "1/s", "yaw-rate gain (6DOF, yaw: linearise)"),
+        choice("yaw", "linearise", {"linearise", "damp"},
+               "6DOF yaw channel: psi as the fourth output (2.32) | tau_z = -k wz (2.45)"),
+        nonnegative("yaw_damping", "0", "N m s", "k of tau_z = -k wz (6DOF, yaw: damp)")}});
+  v.back().models = {"pvtol", "vtol6", "symmetric-vtol"};
   v.push_back({"initial_state", "",
                "Initial state, in control-point coordinates (lambda_*, sigma_*) or CG coordinates "
                "(x, vx, y, vy), not both; theta and omega are shared. Unset entries are 0.",
@@ -120,6 +169,36 @@ std::vector<ComponentSpec> build() {
                 num("vy", "0", "m/s", "CG vertical velocity"),
                 num("theta", "0", "rad", "roll angle (0 = upright)"),
                 num("omega", "0", "rad/s", "roll rate")}});
+  v.back().models = {"pvtol"};
+  v.push_back({"initial_state", "rigid-body",
+               "Initial state of a 6DOF model (vtol6, symmetric-vtol): the CG (x, y, z, vx, vy, vz) or "
+               "the control point (lambda_*, sigma_*; c = Ixx/(m l)), not both; the attitude as "
+               "roll/pitch/yaw of R = Rx(roll) Ry(pitch) Rz(yaw) or as a quaternion (qw, qx, qy, qz, "
+               "normalised), not both; body rates. Unset entries are 0 (upright, at rest).",
+               "(2.27), (2.30), (2.46)",
+               {num("x", "0", "m", "CG position, inertial x"),
+                num("y", "0", "m", "CG position, inertial y"),
+                num("z", "0", "m", "CG position, inertial z (up)"),
+                num("vx", "0", "m/s", "CG velocity x"),
+                num("vy", "0", "m/s", "CG velocity y"),
+                num("vz", "0", "m/s", "CG velocity z"),
+                num("lambda_x", "0", "m", "control-point position x"),
+                num("lambda_y", "0", "m", "control-point position y"),
+                num("lambda_z", "0", "m", "control-point position z"),
+                num("sigma_x", "0", "m/s", "control-point velocity x"),
+                num("sigma_y", "0", "m/s", "control-point velocity y"),
+                num("sigma_z", "0", "m/s", "control-point velocity z"),
+                num("roll", "0", "rad", "phi (applied first, about x)"),
+                num("pitch", "0", "rad", "theta (about y)"),
+                num("yaw", "0", "rad", "psi (applied last, about z)"),
+                num("qw", "1", "-", "attitude quaternion, scalar part"),
+                num("qx", "0", "-", "attitude quaternion x"),
+                num("qy", "0", "-", "attitude quaternion y"),
+                num("qz", "0", "-", "attitude quaternion z"),
+                num("omega_x", "0", "rad/s", "body rate about ex"),
+                num("omega_y", "0", "rad/s", "body rate about ey"),
+                num("omega_z", "0", "rad/s", "body rate about ez")}});
+  v.back().models = {"vtol6", "symmetric-vtol"};
   {
     ComponentSpec s{"simulation", "", "Integration and output.", "", {}};
     s.params = {
@@ -173,6 +252,23 @@ std::vector<std::string> component_names(const std::string& section) {
   for (const auto& c : component_specs())
     if (c.section == section && !c.name.empty()) out.push_back(c.name);
   return out;
+}
+
+std::vector<std::string> component_names(const std::string& section, const std::string& model) {
+  std::vector<std::string> out;
+  for (const auto& c : component_specs())
+    if (c.section == section && !c.name.empty() && c.applies_to(model)) out.push_back(c.name);
+  return out;
+}
+
+const ComponentSpec* find_component_for_model(const std::string& section, const std::string& model) {
+  for (const auto& c : component_specs())
+    if (c.section == section && c.applies_to(model)) return &c;
+  return nullptr;
+}
+
+bool is_rigid_body_model(const std::string& model_type) {
+  return model_type == "vtol6" || model_type == "symmetric-vtol";
 }
 
 }  // namespace vtolkit::app

@@ -28,6 +28,14 @@ struct ComponentSpec {
   std::string summary;
   std::string thesis;       ///< where in the thesis it comes from
   std::vector<ParamSpec> params;
+  /// Model types it applies to (controllers, initial states); empty: every model.
+  std::vector<std::string> models{};
+  bool applies_to(const std::string& model) const {
+    if (models.empty()) return true;
+    for (const auto& m : models)
+      if (m == model) return true;
+    return false;
+  }
   const ParamSpec* find(const std::string& key) const {
     for (const auto& p : params)
       if (p.key == key) return &p;
@@ -41,7 +49,15 @@ const std::vector<ComponentSpec>& component_specs();
 /// The component of `section` named `name` (nullptr if none).
 const ComponentSpec* find_component(const std::string& section, const std::string& name);
 
-/// Names of the components of a section (for "expected one of" messages).
+/// Names of the components of a section (for "expected one of" messages); with `model`, only
+/// those that apply to that model type.
 std::vector<std::string> component_names(const std::string& section);
+std::vector<std::string> component_names(const std::string& section, const std::string& model);
+
+/// The component of a section without a `type` key (initial_state) that applies to `model`.
+const ComponentSpec* find_component_for_model(const std::string& section, const std::string& model);
+
+/// Model types with a rigid-body (6DOF) state: vtol6 and symmetric-vtol.
+bool is_rigid_body_model(const std::string& model_type);
 
 }  // namespace vtolkit::app

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "registry/vtol6_registry.hpp"
 #include "vtolkit/sim/pvtol_closed_loop.hpp"
 
 namespace vtolkit::app {
@@ -158,6 +159,7 @@ RunResult run_typed(const Scenario& s, bool record_series) {
 }  // namespace
 
 RunResult run_scenario(const Scenario& s, bool record_series) {
+  if (is_feedback_linearisation_run(s)) return run_feedback_linearisation(s, record_series);  // section 2.4
   if (s.model.type != "pvtol" || s.controller.type != "cascade")
     throw std::invalid_argument("no runner for model " + s.model.type + " with controller " +
                                 s.controller.type);

@@ -160,6 +160,11 @@ class Parser {
     return "?";
   }
 
+  static double number(const std::map<std::string, YAML::Node>& v, const std::string& key,
+                       double def) {
+    auto it = v.find(key);
+    return it == v.end() ? def : it->second.as<double>();
+  }
   static std::string str(const std::map<std::string, YAML::Node>& v, const std::string& key,
                          const std::string& def) {
     auto it = v.find(key);
@@ -298,6 +303,102 @@ void apply_override(YAML::Node root, const Override& o) {
   chain.back()[parts.back()] = value;
 }
 
+/// A parameter's default as the table prints it (the table is the one source of defaults).
+double default_number(const ComponentSpec& spec, const std::string& key) {
+  const ParamSpec* p = spec.find(key);
+  return p ? std::stod(p->default_text) : 0.0;
+}
+
+/// controller.type feedback-linearisation: the set-point and gains; the 6DOF-only keys are refused
+/// for the PVTOL, which also needs eps > 0 (section 2.4.2.2; at eps = 0 the decoupling matrix is
+/// singular and only a dynamic extension would linearise it).
+void parse_feedback_linearisation(const Parser& P, const YAML::Node& n,
+                                  const std::map<std::string, YAML::Node>& v, const YAML::Node& root,
+                                  Scenario& sc) {
+  ControllerConfig::FeedbackLinearisation f;
+  f.target = {Parser::number(v, "target.x", 0.0), Parser::number(v, "target.y", 0.0),
+              Parser::number(v, "target.z", 0.0)};
+  f.target_yaw = Parser::number(v, "target.yaw", 0.0);
+  f.kp = Parser::number(v, "gains.kp", f.kp);
+  f.kd = Parser::number(v, "gains.kd", f.kd);
+  f.yaw_kp = Parser::number(v, "gains.yaw_kp", f.yaw_kp);
+  f.yaw_kd = Parser::number(v, "gains.yaw_kd", f.yaw_kd);
+  f.yaw = Parser::str(v, "yaw", f.yaw);
+  f.yaw_damping = Parser::number(v, "yaw_damping", f.yaw_damping);
+  if (sc.model.type == "pvtol") {
+    for (const char* k : {"target.z", "target.yaw", "gains.yaw_kp", "gains.yaw_kd", "yaw", "yaw_damping"})
+      if (v.count(k))
+        P.fail(v.at(k), std::string("controller.") + k,
+               "applies to the 6DOF models only (model.type vtol6 or symmetric-vtol)");
+    if (!(sc.model.epsilon > 0)) {
+      const YAML::Node eps = root["model"]["epsilon"];
+      P.fail(eps.IsDefined() ? eps : n["type"], "model.epsilon",
+             "feedback linearisation of the PVTOL needs epsilon > 0 (at epsilon = 0 its decoupling "
+             "matrix is singular; a dynamic extension would be needed)");
+    }
+  } else if (f.yaw == "damp" && v.count("target.yaw")) {
+    P.fail(v.at("target.yaw"), "controller.target.yaw", "yaw is not an output with yaw: damp");
+  }
+  sc.controller.feedback_linearisation = f;
+}
+
+/// initial_state of vtol6 / symmetric-vtol: CG or control point, angles or quaternion.
+RigidBodyInitialState parse_rigid_body_initial_state(const Parser& P, const YAML::Node& n,
+                                                     const std::string& model_type) {
+  const ComponentSpec& spec = *find_component_for_model("initial_state", model_type);
+  const auto v = P.validate(n, "initial_state", spec);
+  const char* cg[] = {"x", "y", "z", "vx", "vy", "vz"};
+  const char* cp[] = {"lambda_x", "lambda_y", "lambda_z", "sigma_x", "sigma_y", "sigma_z"};
+  const char* eu[] = {"roll", "pitch", "yaw"};
+  const char* qu[] = {"qw", "qx", "qy", "qz"};
+  auto first = [&](const char* const* keys, int count) -> const char* {
+    for (int i = 0; i < count; ++i)
+      if (v.count(keys[i])) return keys[i];
+    return nullptr;
+  };
+  RigidBodyInitialState is;
+  const bool any_cg = first(cg, 6) != nullptr, any_cp = first(cp, 6) != nullptr;
+  if (any_cg && any_cp) {
+    const char* k = first(cp, 6);
+    P.fail(v.at(k), std::string("initial_state.") + k,
+           "mixes control-point coordinates (lambda_*, sigma_*) with CG coordinates (x, y, z, vx, vy, "
+           "vz); use one set");
+  }
+  is.coordinates = any_cp ? Coordinates::control_point : Coordinates::centre_of_gravity;
+  const char* const* names = any_cp ? cp : cg;
+  for (int i = 0; i < 3; ++i) {
+    is.position[i] = Parser::number(v, names[i], 0.0);
+    is.velocity[i] = Parser::number(v, names[3 + i], 0.0);
+  }
+  const bool any_eu = first(eu, 3) != nullptr, any_q = first(qu, 4) != nullptr;
+  if (any_eu && any_q) {
+    const char* k = first(qu, 4);
+    P.fail(v.at(k), std::string("initial_state.") + k,
+           "mixes a quaternion (qw, qx, qy, qz) with angles (roll, pitch, yaw); use one");
+  }
+  for (int i = 0; i < 3; ++i) is.euler[i] = Parser::number(v, eu[i], 0.0);
+  is.quaternion_given = any_q;
+  if (any_q) {
+    double q[4], norm2 = 0;
+    for (int i = 0; i < 4; ++i) {
+      q[i] = Parser::number(v, qu[i], i == 0 ? 1.0 : 0.0);
+      norm2 += q[i] * q[i];
+    }
+    const double norm = std::sqrt(norm2);
+    if (!(std::abs(norm - 1.0) <= 1e-3)) {
+      std::ostringstream o;
+      o << "expected a unit quaternion (qw, qx, qy, qz), got |q| = " << norm
+        << " (it is normalised only within 1e-3 of 1)";
+      const char* k = first(qu, 4);
+      P.fail(v.at(k), std::string("initial_state.") + k, o.str());
+    }
+    for (int i = 0; i < 4; ++i) is.quaternion[i] = q[i] / norm;
+  }
+  const char* om[] = {"omega_x", "omega_y", "omega_z"};
+  for (int i = 0; i < 3; ++i) is.body_rate[i] = Parser::number(v, om[i], 0.0);
+  return is;
+}
+
 Scenario parse(const YAML::Node& root_in, const std::string& source,
                const std::vector<Override>& overrides) {
   YAML::Node root = root_in;  // edited in place by overrides (marks of the file are kept)
@@ -344,13 +445,30 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
     auto [n, spec] = typed_section("model");
     const auto v = P.validate(n, "model", *spec, {"type"});
     sc.model.type = spec->name;
+    sc.model.gravity = default_number(*spec, "gravity");  // 1 for the PVTOL, 9.81 for 6DOF models
     assign_numbers(sc, "model", v);
+    if (is_rigid_body_model(spec->name)) {  // section 2.4: SI parameters, defaults from the table
+      RigidBodyModelConfig rb;
+      auto get = [&](const char* key) { return Parser::number(v, key, default_number(*spec, key)); };
+      rb.mass = get("mass");
+      rb.Ixx = get("inertia.xx");
+      rb.Iyy = spec->find("inertia.yy") ? get("inertia.yy") : rb.Ixx;  // symmetric: Iyy = Ixx
+      rb.Izz = get("inertia.zz");
+      rb.eccentricity = get("eccentricity");
+      rb.quaternion_gain = get("quaternion_gain");
+      sc.model.rigid_body = rb;
+    }
   }
   {  // controller
     auto [n, spec] = typed_section("controller");
+    if (!spec->applies_to(sc.model.type))
+      P.fail(n["type"], "controller.type",
+             "controller \"" + spec->name + "\" is not available for model \"" + sc.model.type +
+                 "\"; expected one of: " + Parser::join(component_names("controller", sc.model.type)));
     const auto v = P.validate(n, "controller", *spec, {"type"});
     auto& c = sc.controller;
     c.type = spec->name;
+    if (spec->name == "feedback-linearisation") parse_feedback_linearisation(P, n, v, root, sc);
     assign_numbers(sc, "controller", v);
     c.thrust_law = Parser::str(v, "thrust_law", c.thrust_law);
     c.virtual_control = Parser::str(v, "virtual_control", c.virtual_control);
@@ -358,11 +476,13 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
     c.repulsion = Parser::str(v, "repulsion", c.repulsion);
     c.deflection = Parser::str(v, "deflection", c.deflection);
     const double g = c.gravity.value_or(sc.model.gravity);
-    if (!(c.b0 < g))
+    if (c.type == "cascade" && !(c.b0 < g))
       P.fail(v.count("b0") ? v.at("b0") : n, "controller.b0",
              "expected a number < g = " + std::to_string(g) + " (0 < b0 < g keeps a_d off the singular point)");
   }
-  {  // initial state
+  if (is_rigid_body_model(sc.model.type)) {  // initial state of a 6DOF model
+    sc.initial_state.rigid_body = parse_rigid_body_initial_state(P, root["initial_state"], sc.model.type);
+  } else {  // initial state
     YAML::Node n = root["initial_state"];
     const ComponentSpec& spec = *find_component("initial_state", "");
     const auto v = P.validate(n, "initial_state", spec);
@@ -418,6 +538,10 @@ bool is_numeric_scenario_key(const std::string& key) {
 }
 
 std::string set_scenario_number(Scenario& s, const std::string& key, double value) {
+  if (is_rigid_body_model(s.model.type) &&
+      (key.rfind("initial_state.", 0) == 0 || key.rfind("model.", 0) == 0))
+    return "sampling of model and initial-state keys is available for the PVTOL only (model " +
+           s.model.type + ")";
   for (const auto& k : numeric_keys()) {
     if (key != k.key) continue;
     if (!std::isfinite(value)) return "sampled value is not finite";

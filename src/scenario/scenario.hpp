@@ -14,10 +14,19 @@
 
 namespace vtolkit::app {
 
+/// The 6DOF models (model.type vtol6 or symmetric-vtol, section 2.4), SI units.
+struct RigidBodyModelConfig {
+  double mass = 1.0;                          ///< m [kg]
+  double Ixx = 0.02, Iyy = 0.02, Izz = 0.01;  ///< principal inertia [kg m^2] (symmetric: Iyy = Ixx)
+  double eccentricity = 0.1;                  ///< l [m] of E (2.38)
+  double quaternion_gain = 1.0;               ///< [1/s]
+};
+
 struct ModelConfig {
   std::string type = "pvtol";
-  double gravity = 1.0;
+  double gravity = 1.0;   ///< [m/s^2]; 9.81 by default for the 6DOF models
   double epsilon = 0.0;
+  std::optional<RigidBodyModelConfig> rigid_body;  ///< set for vtol6 and symmetric-vtol
 };
 
 struct ControllerConfig {
@@ -32,15 +41,35 @@ struct ControllerConfig {
   double c11 = 1, c12 = 2, c21 = 1, c22 = 2, d1 = 1, d2 = 2;
   std::optional<double> epsilon;  ///< default: the model's
   std::optional<double> gravity;  ///< default: the model's
+  struct FeedbackLinearisation {
+    std::array<double, 3> target{};  ///< set-point of (x, y, z) [m] (PVTOL: x, y)
+    double target_yaw = 0.0;         ///< [rad]
+    double kp = 1.0, kd = 2.0, yaw_kp = 1.0, yaw_kd = 2.0;
+    std::string yaw = "linearise";   ///< "linearise" | "damp"
+    double yaw_damping = 0.0;        ///< k of tau_z = -k wz [N m s]
+  };
+  std::optional<FeedbackLinearisation> feedback_linearisation;  ///< type feedback-linearisation
 };
 
 enum class Coordinates { control_point, centre_of_gravity };
+
+/// Initial state of a 6DOF model.
+struct RigidBodyInitialState {
+  Coordinates coordinates = Coordinates::centre_of_gravity;
+  std::array<double, 3> position{};  ///< CG x or control point lambda [m]
+  std::array<double, 3> velocity{};  ///< CG v or control point sigma [m/s]
+  bool quaternion_given = false;
+  std::array<double, 3> euler{};     ///< roll, pitch, yaw [rad] (2.27)
+  std::array<double, 4> quaternion{1, 0, 0, 0};  ///< qw, qx, qy, qz (normalised)
+  std::array<double, 3> body_rate{}; ///< omega_x, omega_y, omega_z [rad/s]
+};
 
 struct InitialStateConfig {
   Coordinates coordinates = Coordinates::control_point;
   /// control point: lambda_x, sigma_x, lambda_y, sigma_y, theta, omega;
   /// centre of gravity: x, vx, y, vy, theta, omega
   std::array<double, 6> values{};
+  std::optional<RigidBodyInitialState> rigid_body;  ///< set for the 6DOF models
 };
 
 struct SimulationConfig {

@@ -22,24 +22,42 @@ def list_output() -> str:
     return r.stdout
 
 
-def listed_keys(text: str) -> dict[str, set[str]]:
-    """{section header: parameter keys} from `vtolkit list` (parameters are indented 4 spaces)."""
-    sections: dict[str, set[str]] = {}
+def listed_components(text: str) -> dict[tuple[str, str], set[str]]:
+    """{(section, component): parameter keys} from `vtolkit list` (headers read "section", "section:
+    type NAME (model.type ...)" or "section: model.type M1 | M2"; parameters are indented 4 spaces).
+    The component is the type name, else the models it applies to, else ""."""
+    components: dict[tuple[str, str], set[str]] = {}
     current = None
     for line in text.splitlines():
         if line and not line.startswith((" ", "CSV", "Scenario")):
-            current = line.split(":")[0].strip()
-            sections.setdefault(current, set())
+            section, _, rest = line.partition(":")
+            rest = rest.strip()
+            name = rest.split()[1] if rest.startswith("type ") else rest.removeprefix("model.type ")
+            current = (section.strip(), name)
+            components.setdefault(current, set())
         elif line.startswith("    ") and not line.startswith("     ") and current is not None:
-            sections[current].add(line.split()[0])
+            components[current].add(line.split()[0])
+    return components
+
+
+def listed_keys(text: str) -> dict[str, set[str]]:
+    """{section: parameter keys of all its components} from `vtolkit list`."""
+    sections: dict[str, set[str]] = {}
+    for (section, _), keys in listed_components(text).items():
+        sections.setdefault(section, set()).update(keys)
     return sections
 
 
-def accepted_keys(tmp_path, section: str, body: str) -> set[str]:
+PVTOL_SCENARIO = {"model": "{type: pvtol}", "controller": "{type: cascade}", "initial_state": "{}",
+                  "simulation": "{duration: 1}"}
+VTOL6_SCENARIO = {"model": "{type: vtol6}", "controller": "{type: feedback-linearisation}",
+                  "initial_state": "{}", "simulation": "{duration: 1}"}
+
+
+def accepted_keys(tmp_path, section: str, body: str, base=None) -> set[str]:
     """The keys the parser accepts in `section`, from its own "unknown key ... expected one of"
     message (validation and documentation come from the same registry; this checks they agree)."""
-    scenario = {"model": "{type: pvtol}", "controller": "{type: cascade}", "initial_state": "{}",
-                "simulation": "{duration: 1}"}
+    scenario = dict(base or PVTOL_SCENARIO)
     scenario[section] = body
     p = tmp_path / f"{section}.yaml"
     p.write_text("".join(f"{k}: {v}\n" for k, v in scenario.items()))
@@ -53,15 +71,22 @@ def accepted_keys(tmp_path, section: str, body: str) -> set[str]:
 def test_list_documents_every_key_the_parser_accepts(tmp_path):
     text = list_output()
     listed = listed_keys(text)
-    for section, body in [("model", "{type: pvtol, zzz: 1}"),
-                          ("controller", "{type: cascade, zzz: 1}"),
-                          ("initial_state", "{zzz: 1}"),
-                          ("simulation", "{duration: 1, zzz: 1}")]:
-        accepted = accepted_keys(tmp_path, section, body)
-        documented = set().union(*(keys for name, keys in listed.items() if name == section))
+    components = listed_components(text)
+    for section, component, body, base in [
+            ("model", "pvtol", "{type: pvtol, zzz: 1}", PVTOL_SCENARIO),
+            ("controller", "cascade", "{type: cascade, zzz: 1}", PVTOL_SCENARIO),
+            ("initial_state", "pvtol", "{zzz: 1}", PVTOL_SCENARIO),
+            ("simulation", "", "{duration: 1, zzz: 1}", PVTOL_SCENARIO),
+            ("model", "vtol6", "{type: vtol6, zzz: 1}", VTOL6_SCENARIO),
+            ("model", "symmetric-vtol", "{type: symmetric-vtol, zzz: 1}", VTOL6_SCENARIO),
+            ("controller", "feedback-linearisation", "{type: feedback-linearisation, zzz: 1}",
+             VTOL6_SCENARIO),
+            ("initial_state", "vtol6 | symmetric-vtol", "{zzz: 1}", VTOL6_SCENARIO)]:
+        accepted = accepted_keys(tmp_path, section, body, base)
+        documented = components[(section, component)]
         assert accepted, section
-        assert accepted <= documented, (section, accepted - documented)
-        assert documented <= accepted | {"type"}, (section, documented - accepted)
+        assert accepted <= documented, (section, component, accepted - documented)
+        assert documented <= accepted | {"type"}, (section, component, documented - accepted)
     # the keys the thesis's simulations need (§3.3.5, §3.4.2), whatever else is added
     must = {
         "model": {"gravity", "epsilon"},
@@ -79,8 +104,9 @@ def test_list_documents_every_key_the_parser_accepts(tmp_path):
                 "weighted-nonnegative"]:
         assert law in text
     # the CSV columns it announces are the ones a run writes
-    announced = text.strip().splitlines()[-1].strip().split(",")
-    assert set(REQUIRED_COLUMNS) <= set(announced)
+    lines = text.strip().splitlines()
+    announced = lines[lines.index(next(l for l in lines if l.startswith("CSV columns of a PVTOL run"))) + 1]
+    assert set(REQUIRED_COLUMNS) <= set(announced.strip().split(","))
 
 
 def test_list_mentions_every_key_of_the_thesis_scenarios():
@@ -234,3 +260,18 @@ def test_singular_start_exits_3_at_time_zero(tmp_path):
     assert set(REQUIRED_COLUMNS) <= set(csv_header(c))
     for name, v in read_csv(c).items():
         assert np.all(np.isfinite(v)), name
+
+
+def test_6dof_run_writes_the_columns_list_announces(tmp_path):
+    lines = list_output().strip().splitlines()
+    header = next(l for l in lines if l.startswith("CSV columns of a 6DOF run"))
+    announced = lines[lines.index(header) + 1].strip().split(",")
+    csv_path = tmp_path / "fig2_7.csv"
+    r = run_cli("run", SCENARIOS / "fig2_7.yaml", "-o", csv_path, "-q")
+    assert r.returncode == 0, r.stderr
+    assert csv_header(csv_path) == announced
+    data = read_csv(csv_path)
+    # Fig. 2.7: the CG converges on the linear response while the thrust goes negative
+    assert min(data["T_z"]) < 0
+    assert max(data["tilt"]) > 2.0
+    assert np.all(np.abs(data["qw"] ** 2 + data["qx"] ** 2 + data["qy"] ** 2 + data["qz"] ** 2 - 1) < 1e-12)
