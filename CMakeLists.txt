@@ -55,7 +55,7 @@ set_target_properties(vtolkit_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(vtolkit_app PUBLIC
   VTOLKIT_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}" VTOLKIT_PYTHON_DEFAULT="${VTOLKIT_PYTHON}")
 
-add_executable(vtolkit apps/vtolkit/main.cpp)
+add_executable(vtolkit apps/vtolkit/main.cpp apps/vtolkit/aero_command.cpp)
 target_link_libraries(vtolkit PRIVATE vtolkit_app CLI11::CLI11 vtolkit_warnings)
 
 install(DIRECTORY include/ DESTINATION include)

@@ -3,6 +3,7 @@
 //   vtolkit mc CAMPAIGN.yaml [--set key=value]... [--output-dir DIR] [--threads N] [--resume]
 //   vtolkit reproduce NAME [--output-dir DIR] [--plot] [--threads N]
 //   vtolkit list
+//   vtolkit aero fit DATA.csv [--centres NxM] [--ridge R] [-o model.yaml] (apps/vtolkit/aero_command.cpp)
 // Exit status: 0 success; 2 bad input (file:line:col: key: message on stderr, nothing written);
 // 3 the simulation ended early (diverged, singular or max_steps: outputs hold the run up to then);
 // 130 a campaign was interrupted (SIGINT/SIGTERM): finished rows are kept, --resume continues.
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "aero_command.hpp"
 #include "campaign/campaign.hpp"
 #include "io/atomic_file.hpp"
 #include "io/run_output.hpp"
@@ -228,6 +230,8 @@ int main(int argc, char** argv) {
   mc->add_option("--threads", threads, "worker threads (default: all cores)");
   mc->add_flag("--resume", resume, "complete an interrupted campaign without re-running finished runs");
 
+  AeroCommand aero(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -244,6 +248,7 @@ int main(int argc, char** argv) {
     if (list->parsed()) return cmd_list();
     if (mc->parsed()) return cmd_mc(campaign_file, mc_sets, out_dir, threads, resume);
     if (rep->parsed()) return cmd_reproduce(repro_name, repro_dir, repro_plot, repro_threads);
+    if (aero.parsed()) return aero.run(argc, argv);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;

@@ -7,11 +7,15 @@
 //
 // Normalisation: xi = (sin alpha + 1)/2 in [0, 1]; eta in [0, 1] over [re_min, re_max], linear in
 // ln Re by default (the cylinder's CD(Re) varies over decades of Re: on a linear Re axis a uniform
-// grid would put all of Re < 1e4 inside the first cell), or linear in Re. Centre (i, j) sits at
-// (i/(n_sin - 1), j/(n_re - 1)). Widths: one kappa per axis, kappa_xi = f h_xi and kappa_eta =
-// f h_eta with h the grid spacing and f = 1 by default ("roughly equal to the average spacing");
-// for a square grid this is (2.62) exactly, and on a rectangular grid it keeps the overlap of
-// neighbouring Gaussians the same along both axes.
+// grid would put all of Re < 1e4 inside the first cell), or linear in Re. Along each axis the n
+// centres are uniform with spacing h = 1/(n - 1 - 2 pad): the first `pad` and the last `pad` lie
+// outside [0, 1], the others span it (pad = 0: centres at i/(n - 1), the thesis's grid "over x").
+// Padding is ours: a Gaussian sum fitted only with centres inside the data range is poor near its
+// edges whatever the spacing (a least-squares fit of 0.8 + 0.3 sin 3u on [0, 1] with kappa = h
+// has max error 2.7e-2 with pad 0, 1.2e-3 with pad 1, 2e-5 with pad 2, for 12 or 24 centres).
+// Widths: one kappa per axis, kappa_xi = f h_xi and kappa_eta = f h_eta with f = 1 by default
+// ("roughly equal to the average spacing"); for a square grid this is (2.62) exactly, and on a
+// rectangular grid it keeps the overlap of neighbouring Gaussians the same along both axes.
 //
 // Basis (a choice the thesis does not make, documented in docs/equations.md):
 //   thesis      CN = g(x)^T w, as (2.61). CN at |sin alpha| = 1 (axial flow) is whatever the fit
@@ -44,23 +48,30 @@ struct RbfNetwork {
   RbfBasis basis = RbfBasis::cross_flow;
   ReynoldsScale re_scale = ReynoldsScale::log;
   S re_min{1}, re_max{10};  ///< Re of the first and last centre column (eta = 0 and 1)
-  int n_sin = 0, n_re = 0;  ///< centres along sin alpha and along Re (each >= 2)
+  int n_sin = 0, n_re = 0;  ///< centres along sin alpha and along Re (each >= 2 + 2 pad)
+  int pad_sin = 0, pad_re = 0;  ///< centres beyond each end of [0, 1] along each axis
   S width_sin{1}, width_re{1};  ///< kappa along xi and eta (normalised units)
   std::array<S, MaxCentres> weights{};  ///< w[i * n_re + j] of centre (i, j)  (2.64)
 
   int centres() const noexcept { return n_sin * n_re; }
   /// Whether the grid and ranges are usable (sizes within capacity, positive widths, range).
   bool valid() const noexcept {
-    return n_sin >= 2 && n_re >= 2 && n_sin <= MaxAxis && n_re <= MaxAxis &&
+    return pad_sin >= 0 && pad_re >= 0 && n_sin >= 2 + 2 * pad_sin && n_re >= 2 + 2 * pad_re &&
+           n_sin <= MaxAxis && n_re <= MaxAxis &&
            n_sin * n_re <= MaxCentres && width_sin > S(0) && width_re > S(0) && re_max > re_min &&
            (re_scale == ReynoldsScale::linear || re_min > S(0));
   }
-  /// sin alpha of centre row i, Re of centre column j.
-  S centre_sin(int i) const noexcept { return S(-1) + S(2) * S(i) / S(n_sin - 1); }
+  /// Normalised coordinate of centre i along sin alpha (xi) and of centre j along Re (eta).
+  S node_sin(int i) const noexcept { return S(i - pad_sin) * step_sin(); }
+  S node_re(int j) const noexcept { return S(j - pad_re) * step_re(); }
+  S step_sin() const noexcept { return S(1) / S(n_sin - 1 - 2 * pad_sin); }  ///< spacing h_xi
+  S step_re() const noexcept { return S(1) / S(n_re - 1 - 2 * pad_re); }     ///< spacing h_eta
+  /// sin alpha of centre row i, Re of centre column j (outside the range for padding centres).
+  S centre_sin(int i) const noexcept { return S(-1) + S(2) * node_sin(i); }
   S centre_re(int j) const noexcept {
     using std::exp;
     using std::log;
-    const S eta = S(j) / S(n_re - 1);
+    const S eta = node_re(j);
     if (re_scale == ReynoldsScale::linear) return re_min + eta * (re_max - re_min);
     return exp(log(re_min) + eta * (log(re_max) - log(re_min)));
   }
@@ -78,14 +89,15 @@ struct RbfNetwork {
   T normal(const T& re, const T& s) const noexcept {
     using std::exp;
     const T xi = (s + T(1)) / T(2), eta = normalised_re(re);
+    const S hs = step_sin(), hr = step_re();
     std::array<T, MaxAxis> f;
     for (int j = 0; j < n_re; ++j) {
-      const T d = eta - T(S(j) / S(n_re - 1));
+      const T d = eta - T(S(j - pad_re) * hr);
       f[j] = exp(T(-0.5) * d * d / T(width_re * width_re));  // (2.62), Re factor
     }
     T sum(0);
     for (int i = 0; i < n_sin; ++i) {
-      const T d = xi - T(S(i) / S(n_sin - 1));
+      const T d = xi - T(S(i - pad_sin) * hs);
       const T e = exp(T(-0.5) * d * d / T(width_sin * width_sin));  // (2.62), sin alpha factor
       T row(0);
       for (int j = 0; j < n_re; ++j) row = row + T(weights[i * n_re + j]) * f[j];
@@ -101,16 +113,17 @@ struct RbfNetwork {
     using std::log;
     const S xi = (s + S(1)) / S(2), eta = normalised_re(re);
     const S ks = S(1) / (width_sin * width_sin), kr = S(1) / (width_re * width_re);
+    const S hs = step_sin(), hr = step_re();
     std::array<S, MaxAxis> f, f1, f2;
     for (int j = 0; j < n_re; ++j) {
-      const S d = eta - S(j) / S(n_re - 1);
+      const S d = eta - S(j - pad_re) * hr;
       f[j] = exp(S(-0.5) * d * d * kr);
       f1[j] = -d * kr * f[j];
       f2[j] = (d * d * kr - S(1)) * kr * f[j];
     }
     S n0 = 0, nx = 0, ne = 0, nxx = 0, nxe = 0, nee = 0;  // N and partials in (xi, eta)
     for (int i = 0; i < n_sin; ++i) {
-      const S d = xi - S(i) / S(n_sin - 1);
+      const S d = xi - S(i - pad_sin) * hs;
       const S e = exp(S(-0.5) * d * d * ks);
       const S* w = &weights[i * n_re];
       S F = 0, F1 = 0, F2 = 0;
@@ -172,24 +185,24 @@ struct RbfNetwork {
     const S factor = basis == RbfBasis::cross_flow ? S(1) - s * s : S(1);
     std::array<S, MaxAxis> f;
     for (int j = 0; j < n_re; ++j) {
-      const S d = eta - S(j) / S(n_re - 1);
+      const S d = eta - node_re(j);
       f[j] = exp(S(-0.5) * d * d / (width_re * width_re));
     }
     for (int i = 0; i < n_sin; ++i) {
-      const S d = xi - S(i) / S(n_sin - 1);
+      const S d = xi - node_sin(i);
       const S e = factor * exp(S(-0.5) * d * d / (width_sin * width_sin));
       for (int j = 0; j < n_re; ++j) row[i * n_re + j] = e * f[j];
     }
   }
 };
 
-/// A network with an n_sin x n_re grid over [re_min, re_max], widths f times the grid spacing and
-/// zero weights (fill them with a fit).
+/// A network with an n_sin x n_re grid over [re_min, re_max] (pad centres beyond each end of
+/// each axis), widths f times the grid spacing and zero weights (fill them with a fit).
 template <class S, int MaxCentres = 1024, int MaxAxis = 64>
 RbfNetwork<S, MaxCentres, MaxAxis> make_rbf_grid(int n_sin, int n_re, S re_min, S re_max,
                                                  RbfBasis basis = RbfBasis::cross_flow,
                                                  ReynoldsScale scale = ReynoldsScale::log,
-                                                 S width_factor = S(1)) noexcept {
+                                                 S width_factor = S(1), int pad = 0) noexcept {
   RbfNetwork<S, MaxCentres, MaxAxis> n;
   n.basis = basis;
   n.re_scale = scale;
@@ -197,8 +210,9 @@ RbfNetwork<S, MaxCentres, MaxAxis> make_rbf_grid(int n_sin, int n_re, S re_min, 
   n.re_max = re_max;
   n.n_sin = n_sin;
   n.n_re = n_re;
-  n.width_sin = n_sin > 1 ? width_factor / S(n_sin - 1) : S(1);
-  n.width_re = n_re > 1 ? width_factor / S(n_re - 1) : S(1);
+  n.pad_sin = n.pad_re = pad;
+  n.width_sin = n_sin > 1 + 2 * pad ? width_factor / S(n_sin - 1 - 2 * pad) : S(1);
+  n.width_re = n_re > 1 + 2 * pad ? width_factor / S(n_re - 1 - 2 * pad) : S(1);
   return n;
 }
 
