@@ -101,7 +101,7 @@ template <class S>
 struct Vtol6FeedbackDiagnostics {
   Vec3<S> position_error = Vec3<S>::Zero();  ///< x - x_r [m]
   Vec3<S> acceleration = Vec3<S>::Zero();    ///< commanded x'' = v_{1..3} (2.34) [m/s^2]
-  S yaw{0}, yaw_rate{0}, yaw_error{0};       ///< psi, psi', wrap(psi - psi_r)
+  S yaw{0}, yaw_rate{0}, yaw_error{0};       ///< psi, psi', wrap(psi - psi_r) (linearise only)
   S yaw_acceleration{0};                     ///< commanded psi'' (linearise) [rad/s^2]
 };
 
@@ -158,9 +158,7 @@ struct Vtol6FeedbackLinearisation {
       out.singular = !solve_linear<S, 3>(a, f, u, solve_tolerance);  // (2.33), first three rows
       out.input.torque = Vec3<S>(u[0], u[1], tau_z);
       out.input.thrust = u[2];
-      const EulerAngles<S> e = euler_from_rotation(r, pitch_tolerance);
-      d.yaw = e.yaw;
-      return out;
+      return out;  // the yaw diagnostics are left at 0: yaw is not an output here
     }
     const NormalForm6<S> nf = normal_form(model, s, r, pitch_tolerance);
     d.yaw = nf.yaw;
