@@ -23,7 +23,7 @@ struct AeroCommand::Options {
   std::string data, output, centres = "8x12", basis = "cross-flow", re_scale = "log", re_range,
                         solver = "svd";
   double ridge = 0, holdout = 0.2, width = 1;
-  int pad = 2;
+  int pad = 1;
   unsigned long long seed = 1;
 };
 
@@ -125,7 +125,7 @@ AeroCommand::AeroCommand(CLI::App& app) : o_(std::make_shared<Options>()) {
   fit_->add_option("--basis", o_->basis, "cross-flow: CN = (1 - sin^2 alpha) g^T w (0 in axial flow; default) | thesis: CN = g^T w (2.61)");
   fit_->add_option("--re-scale", o_->re_scale, "log (default) | linear: how Re is normalised to [0, 1]");
   fit_->add_option("--re-range", o_->re_range, "LO:HI, the Re span of the centres (default: the data's)");
-  fit_->add_option("--pad", o_->pad, "of the centres per axis, how many lie beyond each end of the data range (default 2; 0 = the thesis's grid over the data)");
+  fit_->add_option("--pad", o_->pad, "of the centres per axis, how many lie beyond each end of the data range (default 1; 0 = the thesis's grid over the data; 2 or more improves the edges further but needs data denser than the centres there, or a --ridge: watch cond(G))");
   fit_->add_option("--width", o_->width, "Gaussian width kappa as a multiple of the centre spacing (default 1)");
   fit_->add_option("--solver", o_->solver, "svd (default) | qr: the least-squares factorisation");
   fit_->add_option("-o,--output", o_->output, "write the fitted model as YAML");
@@ -188,7 +188,8 @@ int fit(const AeroCommand::Options& o, int argc, char** argv) {
     c_hi = std::max(c_hi, s.cn);
   }
   std::ostream& out = std::cout;
-  out << data.source << ": " << data.points.size() << " points, Re " << fmt(re_lo) << " .. " << fmt(re_hi)
+  out << data.source << ": " << data.points.size() << " points (" << r.distinct_re << " distinct Re, "
+      << r.distinct_sin << " distinct alpha), Re " << fmt(re_lo) << " .. " << fmt(re_hi)
       << ", alpha " << fmt(a_lo) << " .. " << fmt(a_hi) << " rad, CN " << fmt(c_lo) << " .. " << fmt(c_hi) << "\n";
   const AppRbfNetwork& n = r.network;
   out << "network: " << n.n_sin << " x " << n.n_re << " = " << n.centres()
@@ -210,6 +211,11 @@ int fit(const AeroCommand::Options& o, int argc, char** argv) {
     print_errors(out, "held out (not used in that fit)", r.holdout);
   }
   print_errors(out, "final model, all points", r.all);
+  if (r.condition_number > 1e8 && f.ridge == 0)
+    out << "warning: cond(G) > 1e8: the weights are ill-determined and the network can swing between "
+           "the data points (a random hold-out of gridded data does not show it; with "
+        << r.distinct_re << " distinct Re values for " << f.n_re
+        << " centres along Re); check it on a finer grid, or use fewer centres, less --pad, or --ridge\n";
   if (r.rank < int(r.cols))
     out << "warning: G is rank deficient (some centres have no data near them); the SVD solution "
            "is the minimum-norm one -- consider fewer centres or --ridge\n";

@@ -769,3 +769,121 @@ def save(fig, path, dpi=150, **savefig_kwargs):
             pass
         raise
     return path
+
+
+# ---------------------------------------------------------------------------------------------
+# aerodynamic models: thesis Figs 2.11-2.12 (section 2.4.4-2.4.5)
+# ---------------------------------------------------------------------------------------------
+
+def _read_numeric_csv(path, needed):
+    """A numeric CSV (one header line; blank and '#' lines skipped) as {column: array}."""
+    path = os.fspath(path)
+    try:
+        with open(path, newline="") as f:
+            rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+    except OSError as e:
+        raise InputError(f"{path}: cannot read ({e.strerror})") from None
+    if not rows:
+        raise InputError(f"{path}: empty file")
+    header = [h.strip() for h in rows[0]]
+    for name in needed:
+        if name not in header:
+            raise InputError(f"{path}: missing column '{name}'")
+    try:
+        data = np.array([[float(v) for v in r] for r in rows[1:]], dtype=float)
+    except ValueError as e:
+        raise InputError(f"{path}: non-numeric value ({e})") from None
+    if data.size == 0:
+        raise InputError(f"{path}: no data rows")
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def cross_flow_curve(curve, table=None, *, ax=None, fig=None, title=None):
+    """Fig. 2.11: the cross-flow coefficient CN(Re, alpha = 0) of the cylinder against Re (log
+    axis): the spline of each fit (`curve`, columns Re, cd_fit_a[, cd_fit_b]; the files
+    ``vtolkit reproduce fig2.12`` writes) and the tabulated points (`table`, same columns)."""
+    c = _read_numeric_csv(curve, ["Re", "cd_fit_a"])
+    if ax is None:
+        fig = _new_figure(fig, figsize=(6, 4.2))
+        ax = fig.add_subplot(1, 1, 1)
+    fits = [("cd_fit_a", "fit A (default)", "C0"), ("cd_fit_b", "fit B", "C1")]
+    for col, label, color in fits:
+        if col in c:
+            ax.semilogx(c["Re"], c[col], color=color, label=f"spline, {label}")
+    if table is not None:
+        t = _read_numeric_csv(table, ["Re", "cd_fit_a"])
+        for col, label, color in fits:
+            if col in t:
+                ax.semilogx(t["Re"], t[col], "o", color=color, markersize=3.5, label=f"table, {label}")
+    ax.set_xlabel("Re")
+    ax.set_ylabel("CN(Re, 0)")
+    ax.set_ylim(0, min(4.0, 1.1 * float(np.nanmax(c["cd_fit_a"]))))
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title(title or "Fig. 2.11: cylinder in cross flow, C2 monotone spline", fontsize=9)
+    return ax.figure
+
+
+def aero_surfaces(surfaces, curve=None, table=None, *, fig=None, title=None):
+    """Fig. 2.12: the first-order surface CN(Re, alpha) = CN(Re, 0) cos^2 alpha (2.55) and each
+    RBF network fitted to samples of it, over (sin alpha, normalised Re), with the error of each
+    network as a map. `surfaces` is a CSV on a grid with columns sin_alpha, re_normalised,
+    cn_first_order and one cn_rbf_<name> per network (fig2.12_surfaces.csv of
+    ``vtolkit reproduce fig2.12``); with `curve` (and `table`) Fig. 2.11 is drawn too."""
+    d = _read_numeric_csv(surfaces, ["sin_alpha", "re_normalised", "cn_first_order"])
+    nets = [k for k in d if k.startswith("cn_rbf_")]
+    s_axis, r_axis = np.unique(d["sin_alpha"]), np.unique(d["re_normalised"])
+    if s_axis.size * r_axis.size != d["sin_alpha"].size:
+        raise InputError(f"{os.fspath(surfaces)}: the rows are not a full (sin_alpha, re_normalised) grid")
+    order = np.lexsort((d["re_normalised"], d["sin_alpha"]))
+
+    def grid(col):
+        return d[col][order].reshape(s_axis.size, r_axis.size)
+
+    S, R = np.meshgrid(s_axis, r_axis, indexing="ij")
+    cols = 1 + (curve is not None) + len(nets)
+    fig = _new_figure(fig, figsize=(4.2 * cols, 7.6), constrained_layout=True)
+    first = grid("cn_first_order")
+    zmax = float(np.nanmax(first)) * 1.05
+    k = 1
+    if curve is not None:
+        cross_flow_curve(curve, table, ax=fig.add_subplot(2, cols, k))
+        k += 1
+
+    def surface(pos, Z, label):
+        ax = fig.add_subplot(2, cols, pos, projection="3d")
+        ax.plot_surface(R, S, Z, cmap="viridis", vmin=0, vmax=zmax, linewidth=0, antialiased=True)
+        ax.set_xlabel("Re (normalised)", fontsize=8)
+        ax.set_ylabel("sin alpha", fontsize=8)
+        ax.set_zlabel("CN", fontsize=8)
+        ax.set_zlim(min(0.0, float(np.nanmin(Z))), zmax)
+        ax.set_title(label, fontsize=9)
+        ax.view_init(elev=28, azim=-125)
+        return ax
+
+    surface(k, first, "(a) first-order approximation (2.55)")
+    summary = []
+    for i, name in enumerate(nets):
+        Z = grid(name)
+        err = Z - first
+        rms, mx = float(np.sqrt(np.mean(err ** 2))), float(np.max(np.abs(err)))
+        label = name[len("cn_rbf_"):].replace("_", "-")
+        surface(k + 1 + i, Z, f"({chr(ord('b') + i)}) RBF network, {label} basis")
+        ax = fig.add_subplot(2, cols, cols + k + 1 + i)
+        lim = mx if mx > 0 else 1.0
+        m = ax.pcolormesh(r_axis, s_axis, err, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
+        fig.colorbar(m, ax=ax, label="CN error")
+        ax.set_xlabel("Re (normalised)")
+        ax.set_ylabel("sin alpha")
+        ax.set_title(f"({chr(ord('b') + i)}) - (a): rms {rms:.2g}, max {mx:.2g}", fontsize=9)
+        summary.append(f"{label}: rms {rms:.3g}, max {mx:.3g}")
+    ax = fig.add_subplot(2, cols, cols + 1)
+    ax.axis("off")
+    ax.text(0.0, 0.95, "RBF fit error against (a)\non the plotted grid:\n\n" + "\n".join(summary),
+            va="top", fontsize=9, family="monospace", transform=ax.transAxes)
+    fig.suptitle(title or "Fig. 2.12: CN(Re, alpha) of the cylinder, first-order model and RBF networks",
+                 fontsize=11)
+    return fig
+
+
+__all__ += ["aero_surfaces", "cross_flow_curve"]

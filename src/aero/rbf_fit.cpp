@@ -186,6 +186,19 @@ RbfFitResult fit_rbf(const std::vector<AeroSample>& data, const RbfFitOptions& o
   r.regularised_condition = std::sqrt((r.sigma_max * r.sigma_max + o.ridge) /
                                       (r.sigma_min * r.sigma_min + o.ridge));
   r.weight_norm = s.w.norm();
+  {
+    std::vector<double> res, sins;
+    for (const AeroSample& d : data) {
+      res.push_back(d.re);
+      sins.push_back(std::sin(d.alpha));
+    }
+    auto distinct = [](std::vector<double>& v) {
+      std::sort(v.begin(), v.end());
+      return std::size_t(std::unique(v.begin(), v.end()) - v.begin());
+    };
+    r.distinct_re = distinct(res);
+    r.distinct_sin = distinct(sins);
+  }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -28,7 +28,7 @@ struct RbfFitOptions {
   int n_re = 12;   ///< centres along Re
   aero::RbfBasis basis = aero::RbfBasis::cross_flow;
   aero::ReynoldsScale re_scale = aero::ReynoldsScale::log;
-  int pad = 2;                ///< centres beyond each end of the data range, per axis (of n_sin, n_re)
+  int pad = 1;                ///< centres beyond each end of the data range, per axis (of n_sin, n_re)
   double width_factor = 1.0;  ///< kappa = factor x grid spacing (per axis)
   double ridge = 0.0;         ///< lambda >= 0
   double holdout = 0.2;       ///< fraction of points held out to estimate the error, in [0, 1)
@@ -54,6 +54,7 @@ struct RbfFitResult {
   int rank = 0;                          ///< numerical rank of G
   std::size_t rows = 0, cols = 0;        ///< size of G
   double weight_norm = 0;                ///< |w|
+  std::size_t distinct_re = 0, distinct_sin = 0;  ///< distinct data values along each axis
   double seconds = 0;
 };
 

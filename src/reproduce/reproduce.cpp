@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "aero/fig2_12.hpp"
 #include "campaign/campaign.hpp"
 #include "io/atomic_file.hpp"
 #include "io/run_output.hpp"
@@ -327,6 +328,7 @@ const std::vector<ReproductionInfo>& reproductions() {
     std::vector<ReproductionInfo> v;
     for (const auto& f : figures()) v.push_back(f.info);
     for (const auto& c : campaign_infos()) v.push_back(c);
+    v.push_back(fig_2_12_info());
     return v;
   }();
   return all;
@@ -341,6 +343,7 @@ ReproduceResult reproduce(const std::string& name, const ReproduceOptions& optio
     if (f.info.name == name) return reproduce_figure(f, o);
   if (name == "table-3.1") return reproduce_table_3_1(o);
   if (name == "chapter4") return reproduce_chapter4(o);
+  if (name == "fig2.12") return reproduce_fig_2_12(o);
   std::string names;
   for (const auto& r : reproductions()) names += (names.empty() ? "" : ", ") + r.name;
   throw ConfigError("<command line>", 1, 1, "reproduce", "unknown reproduction \"" + name + "\"; expected one of: " + names);

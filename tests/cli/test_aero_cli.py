@@ -58,9 +58,10 @@ def network_value(model, re_, alpha):
 def test_fit_reports_errors_and_writes_a_model(tmp_path):
     data = write_samples(tmp_path / "d.csv")
     out = tmp_path / "model.yaml"
-    r = run_cli("aero", "fit", data, "--centres", "8x10", "-o", out)
+    r = run_cli("aero", "fit", data, "--centres", "8x10", "--pad", "2", "-o", out)
     assert r.returncode == 0, r.stderr
-    assert "441 points" in r.stdout
+    assert "441 points (21 distinct Re, 21 distinct alpha)" in r.stdout
+    assert "warning" not in r.stdout
     assert re.search(r"cond\(G\) [0-9.e+]+", r.stdout)
     assert "held out" in r.stdout and "final model, all points" in r.stdout
     rms = float(re.search(r"final model, all points\s+rms (\S+)", r.stdout).group(1))
@@ -74,6 +75,14 @@ def test_fit_reports_errors_and_writes_a_model(tmp_path):
     for re_, a in [(2.2e3, 0.3), (4e5, -1.1), (9e6, 0.05)]:
         assert abs(network_value(model, re_, a) - truth(re_, a)) < 2e-3
     assert not [p for p in os.listdir(tmp_path) if ".tmp." in p]
+
+
+def test_ill_conditioned_fit_warns(tmp_path):
+    data = write_samples(tmp_path / "d.csv")
+    r = run_cli("aero", "fit", data, "--centres", "6x21", "--pad", "2")
+    assert r.returncode == 0, r.stderr
+    assert "warning: cond(G) > 1e8" in r.stdout
+    assert "21 distinct Re values for 21 centres" in r.stdout
 
 
 def test_fit_options(tmp_path):

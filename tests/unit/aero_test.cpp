@@ -166,6 +166,7 @@ TEST(MonotoneQuinticSpline, NaturalCubicSplineOnTheSameDataOvershoots) {
 TEST(MonotoneQuinticSpline, AdversarialDataStayMonotoneSafe) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
+  int reductions = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const int n = 3 + trial % 30;
     std::vector<double> x(n), y(n);
@@ -185,7 +186,9 @@ TEST(MonotoneQuinticSpline, AdversarialDataStayMonotoneSafe) {
     expect_c2(s, "trial " + std::to_string(trial));
     expect_monotone_safe(s, x, y, "trial " + std::to_string(trial));
     if (HasFatalFailure()) return;
+    reductions += s.curvature_reductions();
   }
+  EXPECT_GT(reductions, 0);  // the certificate-and-halve step was exercised
 }
 
 TEST(MonotoneQuinticSpline, AccurateOnSmoothMonotoneDataAndLinearBeyondTheEnds) {

@@ -13,6 +13,11 @@
 // Padding is ours: a Gaussian sum fitted only with centres inside the data range is poor near its
 // edges whatever the spacing (a least-squares fit of 0.8 + 0.3 sin 3u on [0, 1] with kappa = h
 // has max error 2.7e-2 with pad 0, 1.2e-3 with pad 1, 2e-5 with pad 2, for 12 or 24 centres).
+// The padding centres are only held by the data near the edges, so they need data denser than the
+// centres there (else the fit can swing between the last data points); `vtolkit aero fit` uses
+// pad 1 by default and warns when cond(G) > 1e8 (the cylinder samples of Fig. 2.12 fitted with
+// 6 x 40 centres: pad 1 gives cond 2e5 and max error 0.034 between the samples; pad 2 gives
+// cond 6e10, fits the samples to 0.006 and swings to 37 between them).
 // Widths: one kappa per axis, kappa_xi = f h_xi and kappa_eta = f h_eta with f = 1 by default
 // ("roughly equal to the average spacing"); for a square grid this is (2.62) exactly, and on a
 // rectangular grid it keeps the overlap of neighbouring Gaussians the same along both axes.
