@@ -11,6 +11,11 @@
 // threshold), `singular` (the controller's inversion is singular at an accepted state) or
 // `max_steps`. Rejected trial points never decide a status.
 //
+// A Loop provides: State (std::array<double, N>), operator()(x, dx, t), control(x) -> Output with
+// `singular`, `memory_rate` and either u1/u2 (checked for finiteness: PvtolClosedLoop) or finite()
+// (Vtol6ClosedLoop), memory(x) / memory_offset, held_derivative(x, dx, {u1, u2} or Output) for the
+// sampled-data mode, and switching(x) (possibly an empty array).
+//
 // Events (dopri5, continuous control): the control laws switch where a part's switching function
 // changes sign (the non-negative clamp, the added-dynamics force of Chapter 4). After each accepted
 // step the switching functions are compared with those at the step's start; on a sign change the
