@@ -541,7 +541,9 @@ std::vector<Start> structure_starts() {
 // (b) at every sample: a_d_bar = the test's (4.2)/(4.14)/(4.18), and psi = a - a_d_bar with
 // a = sigma' from the plant (2.24) (tolerance 1e-12 (1 + k1 + |u1|)).
 // 8 virtual controls x 5 thrust laws x 5 starts (Fig. 4.2, two aimed at the singularity, two
-// from (3.64)), 10 s each.
+// from (3.64)), 10 s each. The thesis-raw profile's literal sign() chatters where the switching
+// surface attracts (the header comment of dynamic_virtual_control.hpp; measured: 3 of its 25 runs,
+// from t = 4.9 s on); those runs are stopped at 4000 steps and checked up to there.
 TEST(VirtualControlClosedLoop, RollErrorIsTheLinearSolutionAndPsiIsTheAccelerationError) {
   const Part parts[] = {Part::plain,      Part::sat_tanh, Part::sat_algebraic, Part::sat_arctan,
                         Part::dyn_thesis, Part::dyn_raw,  Part::dyn_none,      Part::dyn_inverse};
@@ -561,7 +563,7 @@ TEST(VirtualControlClosedLoop, RollErrorIsTheLinearSolutionAndPsiIsTheAccelerati
         SCOPED_TRACE(std::string(part_name(p)) + " / " + law.name() + " / " + st.name);
         const Loop4 loop = make_loop4(p, law);
         SimulationOptions o = tight_options(10.0, 0.02);
-        if (p == Part::dyn_raw) o.max_steps = 20'000;
+        if (p == Part::dyn_raw) o.max_steps = 4'000;  // chattering is detected long before
         const Traj4 tr = run4(loop, st.cg, o);
         if (p == Part::dyn_raw && tr.report.status == RunStatus::max_steps) {
           // the literal sign() chatters where the switching surface attracts (header comment):
@@ -604,7 +606,7 @@ TEST(VirtualControlClosedLoop, RollErrorIsTheLinearSolutionAndPsiIsTheAccelerati
     measured(what, worst_zeta, 1e-7);
     measured(std::string(part_name(p)) + ": max |psi - (a - a_d_bar)| (relative)", worst_psi, 1e-12);
     if (p == Part::dyn_raw)
-      measured("thesis-raw: runs stopped by 2e4 steps (chattering): " + std::to_string(chattered) +
+      measured("thesis-raw: runs stopped by 4000 steps (chattering): " + std::to_string(chattered) +
                    ", earliest at t [s]",
                chattered ? min_chatter_time : 0.0, 0);
     if (p != Part::dyn_raw) {
