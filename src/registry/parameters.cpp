@@ -1,5 +1,7 @@
 #include "registry/parameters.hpp"
 
+#include "aero/aero_config.hpp"
+
 namespace vtolkit::app {
 namespace {
 
@@ -86,6 +88,7 @@ std::vector<ComponentSpec> build() {
                     "no coupling)"),
                 nonnegative("quaternion_gain", "1.0", "1/s",
                             "re-normalisation gain k of q' = q (0, Omega)/2 + k (1 - |q|^2) q")}});
+  for (const ParamSpec& p : aero_param_specs()) v.back().params.push_back(p);  // model.aero (2.49)-(2.57)
   v.push_back({"model", "symmetric-vtol",
                "Symmetric (ducted-fan) VTOL: Ixx = Iyy, lateral thrusts Tx, Ty a distance l below the "
                "CG, primary thrust Tz, yaw torque tau_z. State as vtol6; inputs Tx, Ty, Tz [N], tau_z "
@@ -98,6 +101,7 @@ std::vector<ComponentSpec> build() {
                 positive("eccentricity", "0.1", "m", "l: Tx, Ty act a distance l below the CG"),
                 nonnegative("quaternion_gain", "1.0", "1/s",
                             "re-normalisation gain k of q' = q (0, Omega)/2 + k (1 - |q|^2) q")}});
+  for (const ParamSpec& p : aero_param_specs()) v.back().params.push_back(p);  // model.aero (2.49)-(2.57)
   v.push_back(
       {"controller", "cascade",
        "Cascade: virtual control -> inversion (k1, k2) -> thrust law -> roll backstepping.",

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "aero/aero_config.hpp"
 #include "registry/parameters.hpp"
 #include "vtolkit/sim/metrics.hpp"
 #include "vtolkit/sim/pvtol_closed_loop.hpp"
@@ -25,16 +26,17 @@ const ControllerConfig::FeedbackLinearisation& feedback_of(const Scenario& s) {
 }
 
 RunResult run_vtol6(const Scenario& s, bool record_series) {
-  using Loop = Vtol6ClosedLoop<Vtol6FeedbackLinearisation<double>>;
+  using Loop = Vtol6ClosedLoop<Vtol6FeedbackLinearisation<double>, AppAeroVtol6>;
   Loop loop;
   loop.plant.params = make_vtol6_params(s.model);
+  configure_aero(loop.plant, s.model.aero.get());  // model.aero: the plant feels the drag, the controller does not
   loop.controller = make_vtol6_feedback_linearisation(s);
   Loop::State x = loop.initial_state(initial_rigid_body_state(s));
   const double c = control_point_offset(s.model);
   const double m = loop.plant.params.mass;
 
   RunResult r;
-  if (record_series) r.series.columns = vtol6_columns();
+  if (record_series) r.series.columns = run_columns(s);
   MetricsAccumulator acc(s.simulation.settle_tolerance);
   auto tilt_of = [](const Mat3<double>& rot) { return std::acos(std::clamp(rot(2, 2), -1.0, 1.0)); };
   auto& data = r.series.data;
@@ -61,6 +63,10 @@ RunResult run_vtol6(const Scenario& s, bool record_series) {
                           control_point_thrust(out.input.thrust, st.body_rate, m, c),
                           tilt, err};
     data.insert(data.end(), std::begin(row), std::end(row));
+    if (loop.plant.aero_enabled) {
+      const auto a = aero_row(loop.plant, st, rot);
+      data.insert(data.end(), a.begin(), a.end());
+    }
   };
   auto on_step = [&](double, const Loop::State& xs, const Loop::Output& out) {
     acc.point(loop.error_norm(Loop::plant_state(xs)), out.input.thrust, out.input.torque.norm(), 0.0);
@@ -193,7 +199,12 @@ bool is_feedback_linearisation_run(const Scenario& s) {
 }
 
 std::vector<std::string> run_columns(const Scenario& s) {
-  if (is_rigid_body_model(s.model.type)) return vtol6_columns();
+  if (is_rigid_body_model(s.model.type)) {
+    std::vector<std::string> c = vtol6_columns();
+    if (s.model.aero && s.model.aero->enabled())
+      for (const auto& a : aero_columns()) c.push_back(a);
+    return c;
+  }
   if (s.controller.type == "feedback-linearisation") return pvtol_feedback_columns();
   return pvtol_columns(s.controller);
 }

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "aero/aero_config.hpp"
 #include "registry/parameters.hpp"
 
 namespace vtolkit::app {
@@ -457,6 +458,9 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
       rb.eccentricity = get("eccentricity");
       rb.quaternion_gain = get("quaternion_gain");
       sc.model.rigid_body = rb;
+      AeroModelConfig aero = parse_aero_config(v, P.source(), [&](const YAML::Node& at, const std::string& key,
+                                                                  const std::string& message) { P.fail(at, key, message); });
+      if (aero.enabled()) sc.model.aero = std::make_shared<const AeroModelConfig>(std::move(aero));
     }
   }
   {  // controller

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 #include "vtolkit/sim/simulate.hpp"
 
 namespace vtolkit::app {
+
+struct AeroModelConfig;  // model.aero (src/aero/aero_config.hpp)
 
 /// The 6DOF models (model.type vtol6 or symmetric-vtol, section 2.4), SI units.
 struct RigidBodyModelConfig {
@@ -27,6 +30,7 @@ struct ModelConfig {
   double gravity = 1.0;   ///< [m/s^2]; 9.81 by default for the 6DOF models
   double epsilon = 0.0;
   std::optional<RigidBodyModelConfig> rigid_body;  ///< set for vtol6 and symmetric-vtol
+  std::shared_ptr<const AeroModelConfig> aero;     ///< model.aero of the 6DOF models (null: none)
 };
 
 struct ControllerConfig {

@@ -125,6 +125,11 @@ TEST(Vtol6Scenario, ErrorsNameFileLineColumnAndKey) {
   e = parse_error("model: {type: pvtol, epsilon: 0.2}\ncontroller: {type: feedback-linearisation, target: {yaw: 1}}\n"
                   "initial_state: {}\nsimulation: {duration: 1}\n");
   EXPECT_EQ(e.key(), "controller.target.yaw");
+  // no coupling: the decoupling matrix is singular
+  e = parse_error("model: {type: vtol6, eccentricity: 0}\ncontroller: {type: feedback-linearisation}\n"
+                  "initial_state: {}\nsimulation: {duration: 1}\n");
+  EXPECT_EQ(e.key(), "model.eccentricity");
+  EXPECT_EQ(e.line(), 1);
   // an override is named as such
   e = parse_error(kVtol6, {Override{"model.mass", "-1"}});
   EXPECT_EQ(e.file(), "<command line --set>");

@@ -17,7 +17,7 @@
 
 namespace vtolkit {
 
-template <class Controller>
+template <class Controller, class Plant = Vtol6<double>>
 struct Vtol6ClosedLoop {
   using S = double;
   using Memory = typename Controller::Memory;
@@ -30,7 +30,7 @@ struct Vtol6ClosedLoop {
   static constexpr int size = plant_size + memory_size + cost_size;
   using State = std::array<S, size>;
 
-  Vtol6<S> plant;
+  Plant plant;  ///< Vtol6, or a plant with its interface (aero::AeroVtol6: with the normal drag)
   Controller controller;
 
   static RigidBodyState<S> plant_state(const State& x) noexcept { return RigidBodyState<S>::read(x.begin()); }

@@ -1,0 +1,146 @@
+#include "aero/aero_config.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "aero/aero_model_file.hpp"
+#include "scenario/config_error.hpp"
+#include "vtolkit/aero/cylinder_vehicle.hpp"
+
+namespace vtolkit::app {
+namespace {
+
+ParamSpec spec(std::string key, ParamKind kind, std::string def, std::string units, std::string meaning,
+               double min = -1e300, bool min_exclusive = false) {
+  ParamSpec p;
+  p.key = std::move(key);
+  p.kind = kind;
+  p.default_text = std::move(def);
+  p.units = std::move(units);
+  p.meaning = std::move(meaning);
+  p.min = min;
+  p.min_exclusive = min_exclusive;
+  return p;
+}
+
+ParamSpec choice(std::string key, std::string def, std::vector<std::string> choices, std::string meaning) {
+  ParamSpec p = spec(std::move(key), ParamKind::choice, std::move(def), "", std::move(meaning));
+  p.choices = std::move(choices);
+  return p;
+}
+
+}  // namespace
+
+std::vector<ParamSpec> aero_param_specs() {
+  const aero::CylinderVehicle cyl;
+  const aero::NormalDragParams<double> d;
+  auto fmt = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  return {
+      choice("aero.type", "none", {"none", "first-order", "rbf"},
+             "normal aerodynamic drag (2.49)-(2.52) at the CG: none | first-order (2.55) on the cylinder's "
+             "cross-flow CD(Re) | rbf: a network from `vtolkit aero fit` (aero.file)"),
+      choice("aero.table", "fit-a", {"fit-a", "fit-b"},
+             "first-order: CD(Re) fit of data/aero/cylinder_cross_flow_cd.csv"),
+      spec("aero.file", ParamKind::text, "\"\"", "",
+           "rbf: model YAML written by `vtolkit aero fit -o` (relative to the scenario file)"),
+      spec("aero.density", ParamKind::number, fmt(d.density), "kg/m^3", "air density rho", 0.0, true),
+      spec("aero.viscosity", ParamKind::number, fmt(d.viscosity), "Pa s", "air dynamic viscosity mu (2.57)", 0.0, true),
+      spec("aero.area", ParamKind::number, fmt(cyl.reference_area()), "m^2",
+           "reference area S of P_D (2.52); default: the cylinder of 2.4.5, D L", 0.0, true),
+      spec("aero.length", ParamKind::number, fmt(cyl.reference_length()), "m",
+           "reference length D of Re (2.57); default: the cylinder's diameter", 0.0, true),
+      spec("aero.smoothing_speed", ParamKind::number, fmt(d.smoothing_speed), "m/s",
+           "eps of the smoothed |v| and |w| that make the drag C2 at v = 0 and in axial flow", 0.0, true),
+      choice("aero.reynolds", "speed", {"speed", "normal"},
+             "Re from the airspeed (2.57) | from the speed normal to the body axis"),
+      spec("aero.wind.x", ParamKind::number, "0", "m/s", "constant wind, inertial x (0: still air)"),
+      spec("aero.wind.y", ParamKind::number, "0", "m/s", "constant wind, inertial y"),
+      spec("aero.wind.z", ParamKind::number, "0", "m/s", "constant wind, inertial z"),
+  };
+}
+
+AeroModelConfig parse_aero_config(const std::map<std::string, YAML::Node>& v, const std::string& source,
+                                  const AeroFail& fail) {
+  AeroModelConfig c;
+  auto num = [&](const char* key, double def) {
+    auto it = v.find(key);
+    return it == v.end() ? def : it->second.as<double>();
+  };
+  auto text = [&](const char* key, const std::string& def) {
+    auto it = v.find(key);
+    return it == v.end() ? def : it->second.Scalar();
+  };
+  c.type = text("aero.type", "none");
+  const bool any = std::any_of(v.begin(), v.end(), [](const auto& e) {
+    return e.first.rfind("aero.", 0) == 0 && e.first != "aero.type";
+  });
+  if (c.type == "none") {
+    if (any)
+      for (const auto& [k, node] : v)
+        if (k.rfind("aero.", 0) == 0 && k != "aero.type")
+          fail(node, "model." + k, "has no effect with aero.type none (set aero.type first-order or rbf)");
+    return c;
+  }
+  if (c.type == "rbf" && v.count("aero.table"))
+    fail(v.at("aero.table"), "model.aero.table", "applies to aero.type first-order only");
+  if (c.type == "first-order" && v.count("aero.file"))
+    fail(v.at("aero.file"), "model.aero.file", "applies to aero.type rbf only");
+  c.table = text("aero.table", "fit-a");
+  c.drag.density = num("aero.density", c.drag.density);
+  c.drag.viscosity = num("aero.viscosity", c.drag.viscosity);
+  c.drag.reference_area = num("aero.area", c.drag.reference_area);
+  c.drag.reference_length = num("aero.length", c.drag.reference_length);
+  c.drag.smoothing_speed = num("aero.smoothing_speed", c.drag.smoothing_speed);
+  c.drag.reynolds = text("aero.reynolds", "speed") == "normal" ? aero::ReynoldsVelocity::normal
+                                                                : aero::ReynoldsVelocity::speed;
+  c.wind = {num("aero.wind.x", 0), num("aero.wind.y", 0), num("aero.wind.z", 0)};
+  if (c.type == "rbf") {
+    namespace fs = std::filesystem;
+    const auto it = v.find("aero.file");
+    if (it == v.end() || it->second.Scalar().empty()) {
+      const YAML::Node at = v.count("aero.type") ? v.at("aero.type") : YAML::Node();
+      fail(at, "model.aero.file", "missing required field for aero.type rbf (a model file from `vtolkit aero fit -o`)");
+      throw std::logic_error("unreachable");
+    }
+    fs::path p(it->second.Scalar());
+    std::error_code ec;
+    if (p.is_relative() && fs::is_regular_file(source, ec)) p = fs::path(source).parent_path() / p;
+    c.file = p.string();
+    if (!fs::is_regular_file(p, ec))
+      fail(it->second, "model.aero.file", "cannot open the aero model file " + c.file);
+    c.network = std::make_shared<const AppRbfNetwork>(load_rbf_model_file(c.file));
+  }
+  return c;
+}
+
+void configure_aero(AppAeroVtol6& plant, const AeroModelConfig* c) {
+  plant.aero_enabled = c != nullptr && c->enabled();
+  if (!plant.aero_enabled) return;
+  plant.drag = c->drag;
+  plant.wind = Vec3<double>(c->wind[0], c->wind[1], c->wind[2]);
+  if (c->type == "rbf") {
+    plant.coefficient.model = c->network;
+  } else {
+    plant.coefficient.model = aero::cylinder_first_order_model<double>(
+        c->table == "fit-b" ? aero::CylinderCrossFlowFit::fit_b : aero::CylinderCrossFlowFit::fit_a);
+  }
+}
+
+std::vector<std::string> aero_columns() {
+  return {"airspeed", "reynolds", "sin_alpha", "cn", "drag_x", "drag_y", "drag_z"};
+}
+
+std::array<double, 7> aero_row(const AppAeroVtol6& plant, const RigidBodyState<double>& s, const Mat3<double>& r) {
+  const Vec3<double> va = plant.air_velocity(s);
+  const aero::NormalDragJet<double> j =
+      aero::normal_drag_jet(plant.drag, plant.coefficient, va, Vec3<double>(r.col(2)), aero::JetOrder::value);
+  return {va.norm(), j.reynolds, j.sin_alpha, j.cn, j.force.x(), j.force.y(), j.force.z()};
+}
+
+}  // namespace vtolkit::app
