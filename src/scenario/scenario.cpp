@@ -337,6 +337,11 @@ void parse_feedback_linearisation(const Parser& P, const YAML::Node& n,
              "feedback linearisation of the PVTOL needs epsilon > 0 (at epsilon = 0 its decoupling "
              "matrix is singular; a dynamic extension would be needed)");
     }
+  } else if (sc.model.rigid_body && sc.model.rigid_body->eccentricity == 0.0) {
+    const YAML::Node l = root["model"]["eccentricity"];
+    P.fail(l.IsDefined() ? l : n["type"], "model.eccentricity",
+           "feedback linearisation needs eccentricity != 0 (with E = 0 the torques do not reach x'' "
+           "and the decoupling matrix (2.32) is singular; a dynamic extension would be needed)");
   } else if (f.yaw == "damp" && v.count("target.yaw")) {
     P.fail(v.at("target.yaw"), "controller.target.yaw", "yaw is not an output with yaw: damp");
   }
