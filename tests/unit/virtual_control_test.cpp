@@ -896,7 +896,9 @@ double switching_rate(const V2& value, const V2& rate, const V2& accel) {
 //    -sign(s): the thesis profile then differs from the raw sign although the clamp is active.
 //    The header comment's "equals sign(s) outside it" holds only for the other out-of-band cases.
 // Only |a_d_bar'| >= v_eps is used here: below v_eps the part scales h2 by |a_d_bar'|/v_eps
-// without compensating the sliding value, so s' = -k_s s does not hold there (measured below).
+// without compensating the sliding value, so s' = -k_s s does not hold there (measured and
+// printed: relative deviation up to 0.87 at |a_d_bar'| in [1e-3, 1e-2]; the documented scaled
+// value is what is asserted there).
 TEST(VirtualControlForce, FilippovValueOnTheRecedingSide) {
   const DynamicVirtualControl<double> th = make_dynamic<double>(Part::dyn_thesis);
   const DynamicVirtualControl<double> raw = make_dynamic<double>(Part::dyn_raw);
