@@ -10,6 +10,7 @@
 
 #include "aero/aero_config.hpp"
 #include "registry/parameters.hpp"
+#include "vtolkit/math/rotation.hpp"
 
 namespace vtolkit::app {
 namespace {
@@ -188,6 +189,25 @@ struct NumericKey {
 };
 
 const std::vector<NumericKey>& numeric_keys() {
+  using RbState = RigidBodyInitialState;
+  struct Rb {
+    /// The 6DOF parameters (created if absent: the model parse assigns them before it builds
+    /// rigid_body from the same values).
+    static RigidBodyModelConfig& model(Scenario& s) {
+      if (!s.model.rigid_body) s.model.rigid_body.emplace();
+      return *s.model.rigid_body;
+    }
+    /// A 6DOF initial-state entry, or (pvtol_index >= 0) the PVTOL's values[pvtol_index].
+    static void state(Scenario& s, int pvtol_index, std::array<double, 3> RbState::*field, int i,
+                      double v) {
+      if (s.initial_state.rigid_body) ((*s.initial_state.rigid_body).*field)[i] = v;
+      else if (pvtol_index >= 0) s.initial_state.values[pvtol_index] = v;
+    }
+    /// One raw quaternion component (a campaign normalises q once all its keys are set).
+    static void quaternion(Scenario& s, int i, double v) {
+      if (s.initial_state.rigid_body) s.initial_state.rigid_body->quaternion[i] = v;
+    }
+  };
   static const std::vector<NumericKey> keys = {
       {"model.gravity", [](Scenario& s, double v) { s.model.gravity = v; }},
       {"model.epsilon", [](Scenario& s, double v) { s.model.epsilon = v; }},
@@ -205,14 +225,41 @@ const std::vector<NumericKey>& numeric_keys() {
       {"controller.D1", [](Scenario& s, double v) { s.controller.D1 = v; }},
       {"controller.D2", [](Scenario& s, double v) { s.controller.D2 = v; }},
       {"controller.K", [](Scenario& s, double v) { s.controller.K = v; }},
-      {"initial_state.lambda_x", [](Scenario& s, double v) { s.initial_state.values[0] = v; }},
-      {"initial_state.sigma_x", [](Scenario& s, double v) { s.initial_state.values[1] = v; }},
-      {"initial_state.lambda_y", [](Scenario& s, double v) { s.initial_state.values[2] = v; }},
-      {"initial_state.sigma_y", [](Scenario& s, double v) { s.initial_state.values[3] = v; }},
-      {"initial_state.x", [](Scenario& s, double v) { s.initial_state.values[0] = v; }},
-      {"initial_state.vx", [](Scenario& s, double v) { s.initial_state.values[1] = v; }},
-      {"initial_state.y", [](Scenario& s, double v) { s.initial_state.values[2] = v; }},
-      {"initial_state.vy", [](Scenario& s, double v) { s.initial_state.values[3] = v; }},
+      // 6DOF models (vtol6, symmetric-vtol): the rigid-body parameters; symmetric-vtol has no
+      // inertia.yy (Iyy = Ixx, kept so by inertia.xx)
+      {"model.mass", [](Scenario& s, double v) { Rb::model(s).mass = v; }},
+      {"model.inertia.xx",
+       [](Scenario& s, double v) {
+         Rb::model(s).Ixx = v;
+         if (s.model.type == "symmetric-vtol") Rb::model(s).Iyy = v;
+       }},
+      {"model.inertia.yy", [](Scenario& s, double v) { Rb::model(s).Iyy = v; }},
+      {"model.inertia.zz", [](Scenario& s, double v) { Rb::model(s).Izz = v; }},
+      {"model.eccentricity", [](Scenario& s, double v) { Rb::model(s).eccentricity = v; }},
+      // initial state: names shared by the PVTOL (values[]) and the 6DOF models (rigid_body),
+      // set on the one the scenario has; then the 6DOF-only and the PVTOL-only names
+      {"initial_state.lambda_x", [](Scenario& s, double v) { Rb::state(s, 0, &RbState::position, 0, v); }},
+      {"initial_state.sigma_x", [](Scenario& s, double v) { Rb::state(s, 1, &RbState::velocity, 0, v); }},
+      {"initial_state.lambda_y", [](Scenario& s, double v) { Rb::state(s, 2, &RbState::position, 1, v); }},
+      {"initial_state.sigma_y", [](Scenario& s, double v) { Rb::state(s, 3, &RbState::velocity, 1, v); }},
+      {"initial_state.x", [](Scenario& s, double v) { Rb::state(s, 0, &RbState::position, 0, v); }},
+      {"initial_state.vx", [](Scenario& s, double v) { Rb::state(s, 1, &RbState::velocity, 0, v); }},
+      {"initial_state.y", [](Scenario& s, double v) { Rb::state(s, 2, &RbState::position, 1, v); }},
+      {"initial_state.vy", [](Scenario& s, double v) { Rb::state(s, 3, &RbState::velocity, 1, v); }},
+      {"initial_state.lambda_z", [](Scenario& s, double v) { Rb::state(s, -1, &RbState::position, 2, v); }},
+      {"initial_state.sigma_z", [](Scenario& s, double v) { Rb::state(s, -1, &RbState::velocity, 2, v); }},
+      {"initial_state.z", [](Scenario& s, double v) { Rb::state(s, -1, &RbState::position, 2, v); }},
+      {"initial_state.vz", [](Scenario& s, double v) { Rb::state(s, -1, &RbState::velocity, 2, v); }},
+      {"initial_state.roll", [](Scenario& s, double v) { Rb::state(s, -1, &RbState::euler, 0, v); }},
+      {"initial_state.pitch", [](Scenario& s, double v) { Rb::state(s, -1, &RbState::euler, 1, v); }},
+      {"initial_state.yaw", [](Scenario& s, double v) { Rb::state(s, -1, &RbState::euler, 2, v); }},
+      {"initial_state.qw", [](Scenario& s, double v) { Rb::quaternion(s, 0, v); }},
+      {"initial_state.qx", [](Scenario& s, double v) { Rb::quaternion(s, 1, v); }},
+      {"initial_state.qy", [](Scenario& s, double v) { Rb::quaternion(s, 2, v); }},
+      {"initial_state.qz", [](Scenario& s, double v) { Rb::quaternion(s, 3, v); }},
+      {"initial_state.omega_x", [](Scenario& s, double v) { Rb::state(s, -1, &RbState::body_rate, 0, v); }},
+      {"initial_state.omega_y", [](Scenario& s, double v) { Rb::state(s, -1, &RbState::body_rate, 1, v); }},
+      {"initial_state.omega_z", [](Scenario& s, double v) { Rb::state(s, -1, &RbState::body_rate, 2, v); }},
       {"initial_state.theta", [](Scenario& s, double v) { s.initial_state.values[4] = v; }},
       {"initial_state.omega", [](Scenario& s, double v) { s.initial_state.values[5] = v; }},
       {"simulation.duration", [](Scenario& s, double v) { s.simulation.options.duration = v; }},
@@ -235,10 +282,18 @@ const std::vector<NumericKey>& numeric_keys() {
   return keys;
 }
 
-const ParamSpec* spec_of(const std::string& key) {
+/// The table entry of a numeric key. With a model type, the model and initial_state sections are
+/// looked up in that model's components (model.mass exists for vtol6, not for the PVTOL); without
+/// one, and for the other sections, in the first component of the section that has the key.
+const ParamSpec* spec_of(const std::string& key, const std::string& model_type = "") {
   const auto dot = key.find('.');
   if (dot == std::string::npos) return nullptr;
   const std::string section = key.substr(0, dot), rest = key.substr(dot + 1);
+  if (!model_type.empty() && (section == "model" || section == "initial_state")) {
+    const ComponentSpec* c = section == "model" ? find_component("model", model_type)
+                                                : find_component_for_model("initial_state", model_type);
+    return c ? c->find(rest) : nullptr;
+  }
   for (const auto& c : component_specs())
     if (c.section == section)
       if (const ParamSpec* p = c.find(rest)) return p;
@@ -547,31 +602,58 @@ bool is_numeric_scenario_key(const std::string& key) {
 }
 
 std::string set_scenario_number(Scenario& s, const std::string& key, double value) {
-  if (is_rigid_body_model(s.model.type) &&
-      (key.rfind("initial_state.", 0) == 0 || key.rfind("model.", 0) == 0))
-    return "sampling of model and initial-state keys is available for the PVTOL only (model " +
-           s.model.type + ")";
-  for (const auto& k : numeric_keys()) {
-    if (key != k.key) continue;
-    if (!std::isfinite(value)) return "sampled value is not finite";
-    if (const ParamSpec* p = spec_of(key)) {
-      const bool below = p->min_exclusive ? !(value > p->min) : !(value >= p->min);
-      if (below || value > p->max) {
-        std::ostringstream o;
-        o << "sampled value " << value << " is outside the range of " << key;
-        return o.str();
-      }
+  const NumericKey* entry = nullptr;
+  for (const auto& k : numeric_keys())
+    if (key == k.key) entry = &k;
+  if (!entry) return "not a numeric scenario key";
+  const bool model_key = key.rfind("model.", 0) == 0;
+  const bool state_key = key.rfind("initial_state.", 0) == 0;
+  const ParamSpec* p = spec_of(key, s.model.type);
+  if ((model_key || state_key) && !p)
+    return "not a numeric scenario key for model " + s.model.type +
+           (is_rigid_body_model(s.model.type) ? std::string(" (a 6DOF model)") : std::string(" (the PVTOL)"));
+  if (!std::isfinite(value)) return "sampled value is not finite";
+  if (p) {
+    const bool below = p->min_exclusive ? !(value > p->min) : !(value >= p->min);
+    if (below || value > p->max) {
+      std::ostringstream o;
+      o << "sampled value " << value << " is outside the range of " << key;
+      return o.str();
     }
-    const bool cg_key = key == "initial_state.x" || key == "initial_state.vx" ||
-                        key == "initial_state.y" || key == "initial_state.vy";
-    const bool cp_key = key.rfind("initial_state.lambda", 0) == 0 ||
-                        key.rfind("initial_state.sigma", 0) == 0;
-    if (cg_key) s.initial_state.coordinates = Coordinates::centre_of_gravity;
-    if (cp_key) s.initial_state.coordinates = Coordinates::control_point;
-    k.set(s, value);
-    return {};
   }
-  return "not a numeric scenario key";
+  if (key == "model.eccentricity" && s.model.rigid_body && value == 0.0)
+    return "sampled value 0 of model.eccentricity makes the decoupling matrix of feedback "
+           "linearisation singular";
+  const std::string name = state_key ? key.substr(std::string("initial_state.").size()) : std::string();
+  auto one_of = [&](std::initializer_list<const char*> names) {
+    for (const char* n : names)
+      if (name == n) return true;
+    return false;
+  };
+  const bool cp_key = name.rfind("lambda", 0) == 0 || name.rfind("sigma", 0) == 0;
+  if (state_key && s.initial_state.rigid_body) {
+    // 6DOF: CG or control-point position/velocity; angles or quaternion (switching from one
+    // attitude form to the other starts from the attitude the scenario had)
+    RigidBodyInitialState& rb = *s.initial_state.rigid_body;
+    if (one_of({"x", "y", "z", "vx", "vy", "vz"})) rb.coordinates = Coordinates::centre_of_gravity;
+    if (cp_key) rb.coordinates = Coordinates::control_point;
+    if (one_of({"roll", "pitch", "yaw"}) && rb.quaternion_given) {
+      const auto e = euler_from_quaternion(
+          Quaternion<double>{rb.quaternion[0], rb.quaternion[1], rb.quaternion[2], rb.quaternion[3]});
+      rb.euler = {e.roll, e.pitch, e.yaw};
+      rb.quaternion_given = false;
+    }
+    if (one_of({"qw", "qx", "qy", "qz"}) && !rb.quaternion_given) {
+      const auto q = quaternion_from_euler(EulerAngles<double>{rb.euler[0], rb.euler[1], rb.euler[2]});
+      rb.quaternion = {q.w, q.x, q.y, q.z};
+      rb.quaternion_given = true;
+    }
+  } else if (state_key) {
+    if (one_of({"x", "vx", "y", "vy"})) s.initial_state.coordinates = Coordinates::centre_of_gravity;
+    if (cp_key) s.initial_state.coordinates = Coordinates::control_point;
+  }
+  entry->set(s, value);
+  return {};
 }
 
 Override parse_override(const std::string& argument) {

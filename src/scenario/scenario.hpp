@@ -116,7 +116,12 @@ Scenario load_scenario_file(const std::string& path, const std::vector<Override>
 
 /// Set one numeric scenario key (e.g. "initial_state.lambda_x", "model.epsilon",
 /// "controller.gains.c11") on a validated scenario, as campaign sampling does. Returns an empty
-/// string on success, else what is wrong (unknown or non-numeric key, value out of range).
+/// string on success, else what is wrong (unknown or non-numeric key, a key the scenario's model
+/// does not have, value out of range). The model and initial-state keys act on the scenario's
+/// model: on a 6DOF one (vtol6, symmetric-vtol) initial_state.x / lambda_x / roll / qw ... set
+/// RigidBodyInitialState (switching its coordinates, and between angles and quaternion, as the
+/// key implies), model.mass / inertia.* / eccentricity set RigidBodyModelConfig. Quaternion
+/// components are stored as given: set all four, then normalise (a campaign run does).
 std::string set_scenario_number(Scenario& s, const std::string& key, double value);
 
 /// Whether `key` names a numeric scenario key that set_scenario_number accepts.
