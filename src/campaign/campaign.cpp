@@ -19,7 +19,9 @@
 #include "campaign/random_stream.hpp"
 #include "campaign/statistics.hpp"
 #include "io/atomic_file.hpp"
+#include "registry/parameters.hpp"
 #include "registry/registry.hpp"
+#include "vtolkit/math/rotation.hpp"
 
 namespace vtolkit::app {
 namespace fs = std::filesystem;
@@ -85,11 +87,26 @@ const std::vector<std::string> kThesisKeys = {"initial_state.lambda_x", "initial
                                               "initial_state.lambda_y", "initial_state.sigma_y",
                                               "initial_state.theta", "initial_state.omega"};
 
+const std::vector<std::string> kThesis6dofKeys = {
+    "initial_state.lambda_x", "initial_state.lambda_y", "initial_state.lambda_z",
+    "initial_state.sigma_x",  "initial_state.sigma_y",  "initial_state.sigma_z",
+    "initial_state.qw",       "initial_state.qx",       "initial_state.qy",
+    "initial_state.qz",       "initial_state.omega_x",  "initial_state.omega_y",
+    "initial_state.omega_z"};
+
+constexpr const char* kSamplerTypes = "thesis-3.64, thesis-3.64-6dof, uniform, normal, list, states";
+
+bool is_quaternion_key(const std::string& k) {
+  return k == "initial_state.qw" || k == "initial_state.qx" || k == "initial_state.qy" ||
+         k == "initial_state.qz";
+}
+
 }  // namespace
 
 std::vector<std::string> SamplerSpec::keys() const {
   switch (kind) {
     case Kind::thesis_3_64: return kThesisKeys;
+    case Kind::thesis_3_64_6dof: return kThesis6dofKeys;
     case Kind::uniform:
     case Kind::normal:
     case Kind::list: return {key};
@@ -199,7 +216,7 @@ CampaignSpec load_campaign_file(const std::string& path, const std::vector<Overr
       const YAML::Node n = s[i];
       const std::string at = "sampling[" + std::to_string(i) + "]";
       if (!n.IsMap()) fail(path, n, at, "expected a mapping with a type");
-      if (!n["type"]) fail(path, n, at + ".type", "missing required field; expected one of: thesis-3.64, uniform, normal, list, states");
+      if (!n["type"]) fail(path, n, at + ".type", std::string("missing required field; expected one of: ") + kSamplerTypes);
       const std::string type = n["type"].Scalar();
       SamplerSpec sp;
       std::vector<std::string> known = {"type"};
@@ -223,6 +240,23 @@ CampaignSpec load_campaign_file(const std::string& path, const std::vector<Overr
         if (auto r = opt("velocity_radius")) sp.velocity_radius = number(path, r, at + ".velocity_radius", 0);
         if (auto r = opt("theta_max")) sp.theta_max = number(path, r, at + ".theta_max", 0);
         if (auto r = opt("omega_max")) sp.omega_max = number(path, r, at + ".omega_max", 0);
+      } else if (type == "thesis-3.64-6dof") {
+        sp.kind = SamplerSpec::Kind::thesis_3_64_6dof;
+        if (auto r = opt("reading")) {
+          if (r.Scalar() == "area") sp.area_reading = true;
+          else if (r.Scalar() == "radius-angle") sp.area_reading = false;
+          else fail(path, r, at + ".reading", "unknown value \"" + r.Scalar() + "\"; expected one of: area, radius-angle");
+        }
+        if (auto r = opt("position_radius")) sp.position_radius = number(path, r, at + ".position_radius", 0);
+        if (auto r = opt("velocity_radius")) sp.velocity_radius = number(path, r, at + ".velocity_radius", 0);
+        if (auto r = opt("tilt_max")) {
+          sp.tilt_max = number(path, r, at + ".tilt_max", 0);
+          if (sp.tilt_max > 3.141592653589793)
+            fail(path, r, at + ".tilt_max", "expected a number <= pi (the tilt of the thrust axis from Ez), got " + r.Scalar());
+        }
+        if (auto r = opt("yaw_max")) sp.yaw_max = number(path, r, at + ".yaw_max", 0);
+        if (auto r = opt("omega_max")) sp.omega_max = number(path, r, at + ".omega_max", 0);
+        if (auto r = opt("omega_z_max")) sp.omega_z_max = number(path, r, at + ".omega_z_max", 0);
       } else if (type == "uniform" || type == "normal" || type == "list") {
         const YAML::Node k = need("key");
         sp.key = k.Scalar();
@@ -259,7 +293,7 @@ CampaignSpec load_campaign_file(const std::string& path, const std::vector<Overr
         }
         if (!c.runs) c.runs = sp.states.size();
       } else {
-        fail(path, n["type"], at + ".type", "unknown sampler \"" + type + "\"; expected one of: thesis-3.64, uniform, normal, list, states");
+        fail(path, n["type"], at + ".type", "unknown sampler \"" + type + "\"; expected one of: " + kSamplerTypes);
       }
       for (auto it = n.begin(); it != n.end(); ++it) {
         const std::string k = it->first.as<std::string>();
@@ -270,13 +304,17 @@ CampaignSpec load_campaign_file(const std::string& path, const std::vector<Overr
         if (!keys_seen.insert(k).second) fail(path, n, at, "key " + k + " is sampled twice");
       c.sampling.push_back(sp);
     }
-    // one coordinate set for the sampled initial state
-    bool cg = false, cp = false;
+    // one coordinate set for the sampled initial state, one attitude form (6DOF)
+    bool cg = false, cp = false, angles = false, quaternion = false;
     for (const auto& k : keys_seen) {
-      cg = cg || k == "initial_state.x" || k == "initial_state.vx" || k == "initial_state.y" || k == "initial_state.vy";
+      cg = cg || k == "initial_state.x" || k == "initial_state.vx" || k == "initial_state.y" || k == "initial_state.vy" ||
+           k == "initial_state.z" || k == "initial_state.vz";
       cp = cp || k.rfind("initial_state.lambda", 0) == 0 || k.rfind("initial_state.sigma", 0) == 0;
+      angles = angles || k == "initial_state.roll" || k == "initial_state.pitch" || k == "initial_state.yaw";
+      quaternion = quaternion || is_quaternion_key(k);
     }
-    if (cg && cp) fail(path, s, "sampling", "samples both CG (x, vx, y, vy) and control-point (lambda_*, sigma_*) initial-state keys; use one set");
+    if (cg && cp) fail(path, s, "sampling", "samples both CG (x, vx, y, vy, z, vz) and control-point (lambda_*, sigma_*) initial-state keys; use one set");
+    if (angles && quaternion) fail(path, s, "sampling", "samples both angles (roll, pitch, yaw) and quaternion (qw, qx, qy, qz) initial-state keys; use one");
   }
   if (!c.runs) fail(path, root, "runs", "missing required field (number of runs)");
 
@@ -309,11 +347,39 @@ CampaignSpec load_campaign_file(const std::string& path, const std::vector<Overr
     }
   }
 
-  // check that every sampled key applies, on the first variant (with an in-range probe)
-  for (const auto& k : c.sampled_keys()) {
-    Scenario probe = c.controllers.front().scenario;
-    const std::string e = set_scenario_number(probe, k, 0.5);
-    if (e == "not a numeric scenario key") fail(path, root["sampling"], "sampling", k + ": " + e);
+  // every sampler fits the template's model, and every sampled key applies to it (probed on the
+  // first variant: `controllers` blocks change only the controller, so all share the model)
+  {
+    const Scenario& tpl = c.controllers.front().scenario;
+    const bool rigid = is_rigid_body_model(tpl.model.type);
+    const YAML::Node s = root["sampling"];
+    for (std::size_t i = 0; i < c.sampling.size(); ++i) {
+      const SamplerSpec& sp = c.sampling[i];
+      const YAML::Node n = s[i];
+      const std::string at = "sampling[" + std::to_string(i) + "]";
+      if (sp.kind == SamplerSpec::Kind::thesis_3_64 && rigid)
+        fail(path, n["type"], at + ".type",
+             "thesis-3.64 samples the PVTOL's initial state (lambda, sigma, theta, omega), but the template's "
+             "model is " + tpl.model.type + " (6DOF); use thesis-3.64-6dof");
+      if (sp.kind == SamplerSpec::Kind::thesis_3_64_6dof && !rigid)
+        fail(path, n["type"], at + ".type",
+             "thesis-3.64-6dof samples a 6DOF initial state, but the template's model is " + tpl.model.type +
+                 "; use thesis-3.64, or a model.type vtol6 or symmetric-vtol template");
+      for (const auto& k : sp.keys()) {
+        Scenario probe = tpl;
+        const std::string e = set_scenario_number(probe, k, 0.5);  // in range or not: only the key
+        if (e.rfind("not a numeric scenario key", 0) != 0) continue;
+        if (sp.kind == SamplerSpec::Kind::states) {
+          const YAML::Node v = n["values"];
+          for (std::size_t j = 0; j < v.size(); ++j)
+            for (auto it = v[j].begin(); it != v[j].end(); ++it)
+              if ("initial_state." + it->first.as<std::string>() == k)
+                fail(path, it->first, at + ".values", k + ": " + e);
+        }
+        if (n["key"]) fail(path, n["key"], at + ".key", e);
+        fail(path, n, at, k + ": " + e);
+      }
+    }
   }
 
   // fingerprint: the resolved campaign (after --set) and every resolved scenario
@@ -334,6 +400,8 @@ struct RunRow {
 };
 
 std::string csv_number(double v) { return std::isfinite(v) ? format_double(v) : std::string(); }
+
+}  // namespace
 
 /// Sample run i: the values of every sampled key, in sampled_keys() order.
 std::vector<double> sample_run(const CampaignSpec& c, std::uint64_t i) {
@@ -358,6 +426,51 @@ std::vector<double> sample_run(const CampaignSpec& c, std::uint64_t i) {
         out.insert(out.end(), {lx, sx, ly, sy, th, om});
         break;
       }
+      case SamplerSpec::Kind::thesis_3_64_6dof: {
+        // The 6DOF analogue of (3.64), 12 draws in this order:
+        //  * lambda in the ball |lambda| <= position_radius, then sigma in |sigma| <= velocity_radius:
+        //    radius r = R u (radius-angle, the default, as thesis-3.64) or R u^(1/3) (area: uniform
+        //    in volume), then the direction uniform on the unit sphere (z uniform in [-1, 1],
+        //    azimuth uniform in [0, 2 pi));
+        //  * attitude: tilt alpha of the thrust axis r3 = R ez from Ez uniform in [0, tilt_max]
+        //    (area: cos alpha uniform in [cos tilt_max, 1], r3 uniform on the spherical cap), tilt
+        //    azimuth beta uniform in [0, 2 pi), yaw psi uniform in [-yaw_max, yaw_max];
+        //    q = q_axis((-sin beta, cos beta, 0), alpha) (x) q_z(psi) (Hamilton, (w, x, y, z)), so
+        //    that r3 = R(q) ez = (sin alpha cos beta, sin alpha sin beta, cos alpha); the sampler
+        //    normalises q (a unit quaternion to rounding);
+        //  * body rate: (omega_x, omega_y) in the disc of radius omega_max (r = R u, or R sqrt(u)
+        //    with reading area; angle uniform), omega_z uniform in [-omega_z_max, omega_z_max]
+        //    (default 0: yaw is decoupled, tau_z = -k wz).
+        constexpr double pi = 3.141592653589793;
+        auto ball = [&](double radius, double* a) {
+          const double u = rs.uniform();
+          const double z = rs.uniform(-1.0, 1.0), phi = rs.uniform(0.0, 2 * pi);
+          const double r = radius * (s.area_reading ? std::cbrt(u) : u);
+          const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+          a[0] = r * rho * std::cos(phi);
+          a[1] = r * rho * std::sin(phi);
+          a[2] = r * z;
+        };
+        double lam[3], sig[3];
+        ball(s.position_radius, lam);
+        ball(s.velocity_radius, sig);
+        const double ua = rs.uniform();
+        const double c0 = std::cos(s.tilt_max);
+        const double alpha =
+            s.area_reading ? std::acos(std::min(1.0, c0 + (1.0 - c0) * ua)) : s.tilt_max * ua;
+        const double beta = rs.uniform(0.0, 2 * pi);
+        const double psi = rs.uniform(-s.yaw_max, s.yaw_max);
+        const Quaternion<double> tilt =
+            quaternion_from_axis_angle(Vec3<double>(-std::sin(beta), std::cos(beta), 0.0), alpha);
+        const Quaternion<double> yaw{std::cos(psi / 2), 0.0, 0.0, std::sin(psi / 2)};
+        const Quaternion<double> q = normalised(tilt * yaw);
+        const double uw = rs.uniform(), phw = rs.uniform(0.0, 2 * pi);
+        const double rw = s.omega_max * (s.area_reading ? std::sqrt(uw) : uw);
+        const double wz = rs.uniform(-s.omega_z_max, s.omega_z_max);
+        out.insert(out.end(), {lam[0], lam[1], lam[2], sig[0], sig[1], sig[2], q.w, q.x, q.y, q.z,
+                               rw * std::cos(phw), rw * std::sin(phw), wz});
+        break;
+      }
       case SamplerSpec::Kind::uniform: out.push_back(rs.uniform(s.low, s.high)); break;
       case SamplerSpec::Kind::normal: out.push_back(s.mean + s.std * rs.normal()); break;
       case SamplerSpec::Kind::list: out.push_back(s.values[i % s.values.size()]); break;
@@ -376,6 +489,8 @@ std::vector<double> sample_run(const CampaignSpec& c, std::uint64_t i) {
   return out;
 }
 
+namespace {
+
 std::string header_line(const CampaignSpec& c) {
   std::string h = "run,controller";
   for (const auto& k : c.sampled_keys()) h += "," + k;
@@ -392,8 +507,19 @@ RunRow execute_run(const CampaignSpec& c, std::uint64_t i) {
   for (const auto& v : c.controllers) {
     Scenario s = v.scenario;
     std::string invalid;
-    for (std::size_t k = 0; k < keys.size() && invalid.empty(); ++k)
+    bool sampled_quaternion = false;
+    for (std::size_t k = 0; k < keys.size() && invalid.empty(); ++k) {
       invalid = set_scenario_number(s, keys[k], values[k]);
+      sampled_quaternion = sampled_quaternion || is_quaternion_key(keys[k]);
+    }
+    // a sampled attitude quaternion is used normalised (any q != 0; the scenario parse, by
+    // contrast, accepts only |q| within 1e-3 of 1)
+    if (invalid.empty() && sampled_quaternion && s.initial_state.rigid_body) {
+      auto& q = s.initial_state.rigid_body->quaternion;
+      const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      if (!(norm > 0) || !std::isfinite(norm)) invalid = "sampled quaternion is zero";
+      else for (double& x : q) x /= norm;
+    }
     text += std::to_string(i) + "," + v.label;
     for (double x : values) text += "," + csv_number(x);
     if (!invalid.empty()) {

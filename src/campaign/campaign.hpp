@@ -14,7 +14,7 @@ namespace vtolkit::app {
 
 /// How one sampler assigns scenario keys for run i.
 struct SamplerSpec {
-  enum class Kind { thesis_3_64, uniform, normal, list, states } kind = Kind::uniform;
+  enum class Kind { thesis_3_64, thesis_3_64_6dof, uniform, normal, list, states } kind = Kind::uniform;
   std::string key;                   ///< uniform / normal / list: the numeric scenario key
   double low = 0, high = 1;          ///< uniform
   double mean = 0, std = 1;          ///< normal
@@ -26,6 +26,10 @@ struct SamplerSpec {
   // default, as it reproduces Table 3.1) or "area" (uniform over the discs: r = R sqrt(u)).
   bool area_reading = false;
   double position_radius = 1, velocity_radius = 1, theta_max = 3.141592653589793, omega_max = 1;
+  // thesis-3.64-6dof (the 6DOF analogue; position_radius, velocity_radius, omega_max and the
+  // reading as above): lambda, sigma in balls, tilt of the thrust axis from Ez <= tilt_max, yaw
+  // |psi| <= yaw_max, (omega_x, omega_y) in a disc, |omega_z| <= omega_z_max (see campaign.cpp).
+  double tilt_max = 3.141592653589793, yaw_max = 3.141592653589793, omega_z_max = 0;
   /// The scenario keys this sampler sets (in column order of runs.csv).
   std::vector<std::string> keys() const;
 };
@@ -49,6 +53,10 @@ struct CampaignSpec {
 
 /// Load and validate a campaign file; errors are ConfigError (file:line:col: key: message).
 CampaignSpec load_campaign_file(const std::string& path, const std::vector<Override>& overrides = {});
+
+/// The sampled values of run `run`: every sampled key, in sampled_keys() order. They depend only
+/// on (seed, run, sampler index), never on the thread that draws them.
+std::vector<double> sample_run(const CampaignSpec& spec, std::uint64_t run);
 
 /// Every metric name a run reports, in runs.csv order.
 const std::vector<std::string>& campaign_metric_names();
