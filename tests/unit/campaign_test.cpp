@@ -21,13 +21,16 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "campaign/random_stream.hpp"
 #include "campaign/statistics.hpp"
+#include "vtolkit/math/rotation.hpp"
 
 namespace {
 
@@ -493,6 +496,350 @@ TEST(CampaignStatistics, OrderStatisticsAgreeWithSortingOnAwkwardData) {
     EXPECT_EQ(m["median_ci95"][0].get<double>(), v[lo_rank]);
     EXPECT_EQ(m["median_ci95"][1].get<double>(), v[hi_rank]);
   }
+}
+
+
+// --- the 6DOF analogue of (3.64): sampler thesis-3.64-6dof ------------------------------------
+//
+// Expectations worked out by hand from the definition (campaign.hpp / README), not from the code:
+// r = R u has E[r] = R/2, sd R/sqrt(12); r = R u^(1/3) (uniform in the ball's volume) has
+// E[r] = 3R/4, E[r^2] = 3R^2/5, sd R sqrt(3/80); a direction uniform on the sphere has
+// E[cos^2 of its angle to Ez] = 1/3 (z ~ U(-1, 1): Var z^2 = 1/5 - 1/9 = 4/45); the tilt alpha
+// ~ U(0, a) has E = a/2, sd a/sqrt(12); cos alpha ~ U(cos a, 1) has E = (1 + cos a)/2, sd
+// (1 - cos a)/sqrt(12). Means are checked within 3 sigma / sqrt(n), n = 20000.
+
+constexpr double kPi = 3.141592653589793;
+constexpr int kDraws6 = 20000;
+
+const std::vector<std::string> kKeys6 = {
+    "initial_state.lambda_x", "initial_state.lambda_y", "initial_state.lambda_z",
+    "initial_state.sigma_x",  "initial_state.sigma_y",  "initial_state.sigma_z",
+    "initial_state.qw",       "initial_state.qx",       "initial_state.qy",
+    "initial_state.qz",       "initial_state.omega_x",  "initial_state.omega_y",
+    "initial_state.omega_z"};
+
+CampaignSpec sampler_6dof(const SamplerSpec& sp, std::uint64_t seed = 2007) {
+  CampaignSpec c;
+  c.seed = seed;
+  c.sampling = {sp};
+  return c;
+}
+
+SamplerSpec thesis_6dof(bool area, double position_radius = 1, double velocity_radius = 1,
+                        double tilt_max = kPi, double omega_max = 1) {
+  SamplerSpec sp;
+  sp.kind = SamplerSpec::Kind::thesis_3_64_6dof;
+  sp.area_reading = area;
+  sp.position_radius = position_radius;
+  sp.velocity_radius = velocity_radius;
+  sp.tilt_max = tilt_max;
+  sp.omega_max = omega_max;
+  return sp;
+}
+
+/// Mean of a sample.
+double mean_of(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+vtolkit::Vec3<double> thrust_axis_of(const std::vector<double>& d) {
+  const vtolkit::Quaternion<double> q{d[6], d[7], d[8], d[9]};
+  return vtolkit::rotation_matrix(q) * vtolkit::Vec3<double>(0, 0, 1);
+}
+
+TEST(Thesis6dofSampler, KeysBoundsAndUnitQuaternionInBothReadings) {
+  for (const bool area : {false, true}) {
+    SCOPED_TRACE(area ? "area" : "radius-angle");
+    SamplerSpec sp = thesis_6dof(area, 2.0, 0.5, 0.7, 1.5);
+    sp.yaw_max = 0.3;
+    const CampaignSpec c = sampler_6dof(sp);
+    EXPECT_EQ(sp.keys(), kKeys6);
+    EXPECT_EQ(c.sampled_keys(), kKeys6);
+    for (int i = 0; i < 4000; ++i) {
+      const std::vector<double> d = sample_run(c, static_cast<std::uint64_t>(i));
+      ASSERT_EQ(d.size(), 13u);
+      EXPECT_LE(std::hypot(d[0], d[1], d[2]), 2.0 + 1e-12);
+      EXPECT_LE(std::hypot(d[3], d[4], d[5]), 0.5 + 1e-12);
+      const double qn = std::sqrt(d[6] * d[6] + d[7] * d[7] + d[8] * d[8] + d[9] * d[9]);
+      EXPECT_NEAR(qn, 1.0, 1e-14);
+      const auto r3 = thrust_axis_of(d);
+      EXPECT_LE(std::acos(std::min(1.0, r3.z())), 0.7 + 1e-12);  // tilt from Ez within tilt_max
+      EXPECT_LE(std::hypot(d[10], d[11]), 1.5 + 1e-12);
+      EXPECT_EQ(d[12], 0.0);  // omega_z_max = 0 by default
+    }
+  }
+}
+
+TEST(Thesis6dofSampler, ThrustAxisIsSinACosBSinASinBCosAAndYawIsTheZFactor) {
+  // Redraw alpha, beta, psi from the same stream (draws 7-9 after the two balls' 3 + 3) and check
+  // r3 = R(q) ez = (sin a cos b, sin a sin b, cos a) with rotation.hpp's rotation_matrix, and that
+  // conj(q_axis(u, alpha)) (x) q = q_z(psi).
+  SamplerSpec sp = thesis_6dof(false, 1, 1, 2.5);
+  sp.yaw_max = 1.2;
+  const CampaignSpec c = sampler_6dof(sp, 31);
+  for (int i = 0; i < 500; ++i) {
+    const std::vector<double> d = sample_run(c, static_cast<std::uint64_t>(i));
+    RandomStream rs(31, static_cast<std::uint64_t>(i), 0);
+    for (int k = 0; k < 6; ++k) (void)rs.uniform();
+    const double a = 2.5 * rs.uniform(), b = rs.uniform(0.0, 2 * kPi), psi = rs.uniform(-1.2, 1.2);
+    const auto r3 = thrust_axis_of(d);
+    EXPECT_NEAR(r3.x(), std::sin(a) * std::cos(b), 1e-12);
+    EXPECT_NEAR(r3.y(), std::sin(a) * std::sin(b), 1e-12);
+    EXPECT_NEAR(r3.z(), std::cos(a), 1e-12);
+    const double h = a / 2;
+    const vtolkit::Quaternion<double> tilt_conj{std::cos(h), std::sin(b) * std::sin(h),
+                                                -std::cos(b) * std::sin(h), 0.0};
+    const auto qz = tilt_conj * vtolkit::Quaternion<double>{d[6], d[7], d[8], d[9]};
+    EXPECT_NEAR(qz.w, std::cos(psi / 2), 1e-12);
+    EXPECT_NEAR(qz.x, 0.0, 1e-12);
+    EXPECT_NEAR(qz.y, 0.0, 1e-12);
+    EXPECT_NEAR(qz.z, std::sin(psi / 2), 1e-12);
+  }
+}
+
+TEST(Thesis6dofSampler, RadiusAngleAndAreaReadingMomentsWithinThreeSigma) {
+  const double n = kDraws6;
+  const double R = 2.0, tilt = 2.0;
+  for (const bool area : {false, true}) {
+    SCOPED_TRACE(area ? "area" : "radius-angle");
+    SamplerSpec sp = thesis_6dof(area, R, 1.0, tilt, 1.0);
+    sp.omega_z_max = 0.5;
+    const CampaignSpec c = sampler_6dof(sp, 11);
+    std::vector<double> rl, rs, cz2, tilt_stat, rw, wz, yaw_free;
+    for (int i = 0; i < kDraws6; ++i) {
+      const std::vector<double> d = sample_run(c, static_cast<std::uint64_t>(i));
+      const double r = std::hypot(d[0], d[1], d[2]);
+      rl.push_back(r);
+      rs.push_back(std::hypot(d[3], d[4], d[5]));
+      cz2.push_back(d[2] * d[2] / (r * r));
+      const double cos_a = thrust_axis_of(d).z();
+      tilt_stat.push_back(area ? cos_a : std::acos(std::clamp(cos_a, -1.0, 1.0)));
+      rw.push_back(std::hypot(d[10], d[11]));
+      wz.push_back(d[12]);
+      EXPECT_LE(std::abs(d[12]), 0.5);
+    }
+    // |lambda|: E = R/2, sd R/sqrt(12) (radius-angle); E = 3R/4, sd R sqrt(3/80) (area)
+    const double m_r = area ? 0.75 : 0.5, sd_r = area ? std::sqrt(3.0 / 80) : 1 / std::sqrt(12.0);
+    EXPECT_NEAR(mean_of(rl), m_r * R, 3 * sd_r * R / std::sqrt(n));
+    EXPECT_NEAR(mean_of(rs), m_r, 3 * sd_r / std::sqrt(n));
+    // and the two readings are told apart: 3R/4 - R/2 = R/4 is > 30 sigma here
+    EXPECT_GT(std::abs(mean_of(rl) - (area ? 0.5 : 0.75) * R), 30 * sd_r * R / std::sqrt(n));
+    // the direction: uniform on the sphere in both readings
+    EXPECT_NEAR(mean_of(cz2), 1.0 / 3, 3 * std::sqrt(4.0 / 45) / std::sqrt(n));
+    // tilt: alpha ~ U(0, tilt) (radius-angle), cos alpha ~ U(cos tilt, 1) (area)
+    if (area) {
+      EXPECT_NEAR(mean_of(tilt_stat), (1 + std::cos(tilt)) / 2,
+                  3 * (1 - std::cos(tilt)) / std::sqrt(12 * n));
+    } else {
+      EXPECT_NEAR(mean_of(tilt_stat), tilt / 2, 3 * tilt / std::sqrt(12 * n));
+    }
+    // body-rate disc: E r = 1/2 (sd 1/sqrt(12)) or 2/3 (r = sqrt(u): sd sqrt(1/2 - 4/9) = 1/sqrt(18))
+    EXPECT_NEAR(mean_of(rw), area ? 2.0 / 3 : 0.5, 3 * (area ? 1 / std::sqrt(18.0) : 1 / std::sqrt(12.0)) / std::sqrt(n));
+    // omega_z ~ U(-1/2, 1/2): mean 0, sd 1/sqrt(12)
+    EXPECT_NEAR(mean_of(wz), 0.0, 3 / std::sqrt(12 * n));
+  }
+}
+
+TEST(Thesis6dofSampler, DrawsDependOnlyOnSeedAndRun) {
+  const CampaignSpec c = sampler_6dof(thesis_6dof(false), 5);
+  const std::vector<double> a = sample_run(c, 17);
+  (void)sample_run(c, 16);
+  EXPECT_EQ(sample_run(c, 17), a);
+  EXPECT_NE(sample_run(c, 18), a);
+  EXPECT_NE(sample_run(sampler_6dof(thesis_6dof(false), 6), 17), a);
+}
+
+// --- numeric scenario keys of the 6DOF models -------------------------------------------------
+
+constexpr const char* kSymmetric = R"(model: {type: symmetric-vtol, mass: 2.0, gravity: 9.81, inertia: {xx: 0.05, zz: 0.03}, eccentricity: 0.2}
+controller: {type: feedback-linearisation, yaw: damp, yaw_damping: 0, gains: {kp: 1, kd: 2}}
+initial_state: {x: 0.5, y: -0.3, z: 0.2, roll: 0.1, pitch: -0.05, yaw: 0}
+simulation: {duration: 1, sample_period: 0.1}
+)";
+constexpr const char* kVtol6General = R"(model: {type: vtol6, inertia: {xx: 0.02, yy: 0.03, zz: 0.01}}
+controller: {type: feedback-linearisation}
+initial_state: {lambda_x: 0.1, qw: 1}
+simulation: {duration: 1, sample_period: 0.1}
+)";
+constexpr const char* kPvtol = R"(model: {type: pvtol, epsilon: 0.1}
+controller: {type: cascade}
+initial_state: {theta: 0.5}
+simulation: {duration: 1, sample_period: 0.1}
+)";
+
+TEST(ScenarioNumbers6dof, ModelKeysSetTheRigidBodyParameters) {
+  Scenario s = load_scenario_text(kSymmetric, "sym.yaml");
+  ASSERT_TRUE(s.model.rigid_body);
+  EXPECT_EQ(s.model.rigid_body->mass, 2.0);  // the parse, through the same table
+  EXPECT_EQ(set_scenario_number(s, "model.mass", 3.5), "");
+  EXPECT_EQ(s.model.rigid_body->mass, 3.5);
+  EXPECT_EQ(set_scenario_number(s, "model.inertia.xx", 0.07), "");
+  EXPECT_EQ(s.model.rigid_body->Ixx, 0.07);
+  EXPECT_EQ(s.model.rigid_body->Iyy, 0.07);  // symmetric: Iyy = Ixx
+  EXPECT_EQ(set_scenario_number(s, "model.inertia.zz", 0.04), "");
+  EXPECT_EQ(s.model.rigid_body->Izz, 0.04);
+  EXPECT_EQ(set_scenario_number(s, "model.eccentricity", 0.25), "");
+  EXPECT_EQ(s.model.rigid_body->eccentricity, 0.25);
+  EXPECT_EQ(set_scenario_number(s, "model.gravity", 9.0), "");
+  EXPECT_EQ(s.model.gravity, 9.0);
+  // out of range (the table's: mass, inertia and, for symmetric-vtol, l > 0), not finite, and
+  // keys the model does not have
+  for (const auto& [key, v] : std::vector<std::pair<std::string, double>>{
+           {"model.mass", 0.0}, {"model.mass", -1.0}, {"model.inertia.xx", -0.01},
+           {"model.inertia.zz", 0.0}, {"model.eccentricity", 0.0}, {"model.eccentricity", -0.1},
+           {"model.gravity", 0.0}, {"model.mass", std::nan("")}, {"model.inertia.yy", 0.05},
+           {"model.epsilon", 0.1}}) {
+    SCOPED_TRACE(key);
+    EXPECT_NE(set_scenario_number(s, key, v), "");
+  }
+  EXPECT_EQ(s.model.rigid_body->mass, 3.5);  // refused values leave the scenario alone
+  EXPECT_EQ(s.model.rigid_body->Ixx, 0.07);
+  EXPECT_EQ(s.model.rigid_body->eccentricity, 0.25);
+  EXPECT_NE(set_scenario_number(s, "model.inertia.yy", 0.05).find("not a numeric scenario key for model symmetric-vtol"),
+            std::string::npos);
+  // vtol6: inertia.yy is its own; eccentricity may be negative but not 0 (singular decoupling)
+  Scenario g = load_scenario_text(kVtol6General, "vtol6.yaml");
+  EXPECT_EQ(set_scenario_number(g, "model.inertia.yy", 0.04), "");
+  EXPECT_EQ(g.model.rigid_body->Iyy, 0.04);
+  EXPECT_EQ(g.model.rigid_body->Ixx, 0.02);
+  EXPECT_EQ(set_scenario_number(g, "model.eccentricity", -0.1), "");
+  EXPECT_EQ(g.model.rigid_body->eccentricity, -0.1);
+  EXPECT_NE(set_scenario_number(g, "model.eccentricity", 0.0), "");
+}
+
+TEST(ScenarioNumbers6dof, InitialStateKeysSetTheRigidBodyState) {
+  Scenario s = load_scenario_text(kSymmetric, "sym.yaml");
+  ASSERT_TRUE(s.initial_state.rigid_body);
+  auto& rb = *s.initial_state.rigid_body;
+  EXPECT_EQ(rb.coordinates, Coordinates::centre_of_gravity);
+  EXPECT_FALSE(rb.quaternion_given);
+  // CG keys: position / velocity, stay CG
+  EXPECT_EQ(set_scenario_number(s, "initial_state.x", 0.7), "");
+  EXPECT_EQ(set_scenario_number(s, "initial_state.vz", -0.4), "");
+  EXPECT_EQ(rb.position[0], 0.7);
+  EXPECT_EQ(rb.velocity[2], -0.4);
+  EXPECT_EQ(rb.coordinates, Coordinates::centre_of_gravity);
+  EXPECT_EQ(s.initial_state.values[0], 0.0);  // the PVTOL's array is not touched
+  // control-point keys switch to control-point coordinates
+  const std::vector<std::pair<const char*, double*>> cp = {
+      {"initial_state.lambda_x", &rb.position[0]}, {"initial_state.lambda_y", &rb.position[1]},
+      {"initial_state.lambda_z", &rb.position[2]}, {"initial_state.sigma_x", &rb.velocity[0]},
+      {"initial_state.sigma_y", &rb.velocity[1]},  {"initial_state.sigma_z", &rb.velocity[2]},
+      {"initial_state.omega_x", &rb.body_rate[0]}, {"initial_state.omega_y", &rb.body_rate[1]},
+      {"initial_state.omega_z", &rb.body_rate[2]}};
+  double v = 0.125;
+  for (const auto& [key, field] : cp) {
+    SCOPED_TRACE(key);
+    EXPECT_EQ(set_scenario_number(s, key, v), "");
+    EXPECT_EQ(*field, v);
+    v += 0.125;
+  }
+  EXPECT_EQ(rb.coordinates, Coordinates::control_point);
+  EXPECT_EQ(set_scenario_number(s, "initial_state.y", 0.3), "");
+  EXPECT_EQ(rb.coordinates, Coordinates::centre_of_gravity);
+  EXPECT_EQ(rb.position[1], 0.3);
+  // a quaternion component switches from the angles, starting from their quaternion
+  const auto q0 = vtolkit::quaternion_from_euler(vtolkit::EulerAngles<double>{0.1, -0.05, 0.0});
+  EXPECT_EQ(set_scenario_number(s, "initial_state.qz", 0.2), "");
+  EXPECT_TRUE(rb.quaternion_given);
+  EXPECT_NEAR(rb.quaternion[0], q0.w, 1e-15);
+  EXPECT_NEAR(rb.quaternion[1], q0.x, 1e-15);
+  EXPECT_NEAR(rb.quaternion[2], q0.y, 1e-15);
+  EXPECT_EQ(rb.quaternion[3], 0.2);
+  // all four as a campaign sets them: stored as given (normalised by the campaign run)
+  for (const auto& [key, x] : std::vector<std::pair<const char*, double>>{
+           {"initial_state.qw", 0.5}, {"initial_state.qx", 0.5}, {"initial_state.qy", -0.5},
+           {"initial_state.qz", 0.5}})
+    EXPECT_EQ(set_scenario_number(s, key, x), "");
+  EXPECT_EQ(rb.quaternion, (std::array<double, 4>{0.5, 0.5, -0.5, 0.5}));
+  EXPECT_TRUE(rb.quaternion_given);
+  // an angle switches back, starting from the quaternion's angles
+  const auto e = vtolkit::euler_from_quaternion(vtolkit::Quaternion<double>{0.5, 0.5, -0.5, 0.5});
+  EXPECT_EQ(set_scenario_number(s, "initial_state.yaw", 0.3), "");
+  EXPECT_FALSE(rb.quaternion_given);
+  EXPECT_NEAR(rb.euler[0], e.roll, 1e-15);
+  EXPECT_NEAR(rb.euler[1], e.pitch, 1e-15);
+  EXPECT_EQ(rb.euler[2], 0.3);
+  EXPECT_EQ(set_scenario_number(s, "initial_state.roll", -0.2), "");
+  EXPECT_EQ(rb.euler[0], -0.2);
+  // the PVTOL-only keys do not apply; non-finite values are refused
+  EXPECT_NE(set_scenario_number(s, "initial_state.theta", 0.1).find("not a numeric scenario key for model"),
+            std::string::npos);
+  EXPECT_NE(set_scenario_number(s, "initial_state.omega", 0.1), "");
+  EXPECT_NE(set_scenario_number(s, "initial_state.qw", std::numeric_limits<double>::infinity()), "");
+  EXPECT_NE(set_scenario_number(s, "initial_state.lambdax", 0.1), "");
+  EXPECT_TRUE(is_numeric_scenario_key("initial_state.qw"));
+  EXPECT_TRUE(is_numeric_scenario_key("model.inertia.xx"));
+}
+
+TEST(ScenarioNumbers6dof, PvtolKeysStillSetThePvtolState) {
+  Scenario s = load_scenario_text(kPvtol, "pvtol.yaml");
+  EXPECT_FALSE(s.initial_state.rigid_body);
+  EXPECT_EQ(s.initial_state.values[4], 0.5);  // the parse, through the same table
+  EXPECT_EQ(s.initial_state.coordinates, Coordinates::control_point);
+  EXPECT_EQ(set_scenario_number(s, "initial_state.x", 0.3), "");
+  EXPECT_EQ(s.initial_state.values[0], 0.3);
+  EXPECT_EQ(s.initial_state.coordinates, Coordinates::centre_of_gravity);
+  EXPECT_EQ(set_scenario_number(s, "initial_state.sigma_y", -0.25), "");
+  EXPECT_EQ(s.initial_state.values[3], -0.25);
+  EXPECT_EQ(s.initial_state.coordinates, Coordinates::control_point);
+  EXPECT_EQ(set_scenario_number(s, "initial_state.theta", 3.0), "");
+  EXPECT_EQ(set_scenario_number(s, "initial_state.omega", -1.0), "");
+  EXPECT_EQ(s.initial_state.values[4], 3.0);
+  EXPECT_EQ(s.initial_state.values[5], -1.0);
+  EXPECT_EQ(set_scenario_number(s, "model.epsilon", 0.2), "");
+  EXPECT_EQ(s.model.epsilon, 0.2);
+  EXPECT_NE(set_scenario_number(s, "model.epsilon", -0.1).find("outside the range"), std::string::npos);
+  EXPECT_EQ(set_scenario_number(s, "controller.gains.c11", 1.5), "");
+  EXPECT_EQ(s.controller.c11, 1.5);
+  // the 6DOF keys do not apply to the PVTOL, and create nothing
+  for (const char* key : {"initial_state.z", "initial_state.lambda_z", "initial_state.qw",
+                          "initial_state.roll", "initial_state.omega_x", "model.mass",
+                          "model.inertia.xx", "model.eccentricity"}) {
+    SCOPED_TRACE(key);
+    EXPECT_NE(set_scenario_number(s, key, 0.5).find("not a numeric scenario key for model pvtol"),
+              std::string::npos);
+  }
+  EXPECT_FALSE(s.initial_state.rigid_body);
+  EXPECT_FALSE(s.model.rigid_body);
+  EXPECT_EQ(set_scenario_number(s, "model.nothing", 0.5), "not a numeric scenario key");
+}
+
+TEST(ScenarioNumbers6dof, CampaignRefusesTheOtherModelsSamplerAtItsType) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("vtolkit_campaign6_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto body = [](const char* scenario, const char* sampler) {
+    std::string t = "scenario:\n";
+    std::stringstream ss(scenario);
+    for (std::string l; std::getline(ss, l);) t += "  " + l + "\n";
+    return t + "controllers:\n  a: {}\nruns: 2\nsampling:\n  - {type: " + sampler + "}\n";
+  };
+  const std::vector<std::tuple<const char*, const char*, const char*>> cases = {
+      {kPvtol, "thesis-3.64-6dof", "template's model is pvtol"},
+      {kSymmetric, "thesis-3.64", "use thesis-3.64-6dof"}};
+  for (const auto& [scenario, sampler, fragment] : cases) {
+    SCOPED_TRACE(sampler);
+    const std::string text = body(scenario, sampler);
+    spit(dir / "c.yaml", text);
+    const int line = 10;  // "  - {type: ...}" is the last line; the type's value at column 12
+    ASSERT_EQ(lines_of(text).size(), static_cast<std::size_t>(line));
+    try {
+      (void)load_campaign_file((dir / "c.yaml").string());
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind((dir / "c.yaml").string() + ":10:12: sampling[0].type: ", 0), 0u) << what;
+      EXPECT_NE(what.find(fragment), std::string::npos) << what;
+    }
+  }
+  // and the right pairing loads
+  spit(dir / "c.yaml", body(kSymmetric, "thesis-3.64-6dof, tilt_max: 1"));
+  EXPECT_EQ(load_campaign_file((dir / "c.yaml").string()).sampled_keys(), kKeys6);
+  spit(dir / "c.yaml", body(kSymmetric, "thesis-3.64-6dof, tilt_max: 4"));
+  EXPECT_THROW((void)load_campaign_file((dir / "c.yaml").string()), ConfigError);
+  fs::remove_all(dir);
 }
 
 }  // namespace
