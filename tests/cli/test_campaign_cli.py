@@ -15,7 +15,12 @@ What is checked, each against an expectation that does not come from the code un
     intervals via scipy.stats.binomtest, sign tests, mean paired differences, exclusions),
     including failed runs;
   * a 200-run Table 3.1 against the thesis's findings, with binomial tolerances;
-  * bad campaign files: exit 2, `file:line:col: key: message`, nothing created.
+  * bad campaign files: exit 2, `file:line:col: key: message`, nothing created;
+  * 6DOF campaigns (a symmetric-vtol, feedback-linearisation template): thesis-3.64-6dof writes
+    its 13 columns within its bounds (unit quaternion, tilt bound), byte-identical on 1 and 2
+    threads; a sampled quaternion is used normalised ((2, 1/4, 0, 0) runs as (1, 1/8, 0, 0)),
+    a zero one and an out-of-range model.mass are `invalid`; each thesis sampler on the other
+    kind of template exits 2 naming the sampler's type.
 
 Sizes are kept small (tiny horizons, few runs) for the sanitizer build: the module takes ~3 s
 of CPU with the release binary, ~8 s with the ASan/UBSan one.
@@ -609,6 +614,140 @@ def test_bad_campaign_exits_2_naming_file_line_column_and_key(tmp_path, name, ed
     assert r.returncode == 2, r.stderr
     first = r.stderr.splitlines()[0]
     assert first.startswith(f"{path}:{line}:{col}: {key}: "), first
+    assert fragment in first, first
+    assert not out.exists()
+    assert r.stdout == ""
+
+
+# ---- 7. 6DOF campaigns (model.type symmetric-vtol / vtol6) ---------------------------------------------
+
+# Fig. 2.7's vehicle and controller (scenarios/thesis/fig2_7.yaml), 2 s.
+TEMPLATE_6DOF = """name: fig2_7_template
+model: {type: symmetric-vtol, mass: 2.0, gravity: 9.81, inertia: {xx: 0.05, zz: 0.03}, eccentricity: 0.2}
+controller:
+  type: feedback-linearisation
+  yaw: damp
+  yaw_damping: 0
+  target: {x: 0, y: 0, z: 0}
+  gains: {kp: 1, kd: 2}
+initial_state: {x: 0.5, y: -0.3, z: 0.2, roll: 0.1, pitch: -0.05, yaw: 0}
+simulation: {duration: 2, sample_period: 0.05, integrator: dopri5, rtol: 1.0e-9, atol: 1.0e-9}
+"""
+TEMPLATE_PVTOL = """model: {type: pvtol, gravity: 1.0, epsilon: 0.0}
+controller: {type: cascade}
+initial_state: {theta: 0}
+simulation: {duration: 1, sample_period: 0.5}
+"""
+KEYS_6DOF = ["initial_state." + k for k in
+             ("lambda_x", "lambda_y", "lambda_z", "sigma_x", "sigma_y", "sigma_z",
+              "qw", "qx", "qy", "qz", "omega_x", "omega_y", "omega_z")]
+CAMPAIGN_6DOF = """scenario: template.yaml
+controllers:
+{controllers}runs: 6
+seed: 2007
+sampling:
+  - {{type: {sampler}}}
+metrics: [cost_mu, settle_time]
+"""
+# poles at -1 (the thesis's) and at -2
+PAIRED_6DOF = "  thesis: {}\n  fast: {gains: {kp: 4, kd: 4}}\n"
+
+
+def write_6dof(tmp_path: Path, template: str, sampler: str, controllers: str = "  a: {}\n") -> Path:
+    (tmp_path / "template.yaml").write_text(template)
+    path = tmp_path / "campaign6.yaml"
+    path.write_text(CAMPAIGN_6DOF.format(sampler=sampler, controllers=controllers))
+    return path
+
+
+def test_6dof_campaign_runs_byte_identical_for_1_and_2_threads(tmp_path):
+    campaign = write_6dof(tmp_path, TEMPLATE_6DOF, "thesis-3.64-6dof, tilt_max: 0.6, position_radius: 0.5",
+                          PAIRED_6DOF)
+    outs = []
+    for threads in (1, 2):
+        out = tmp_path / f"t{threads}"
+        r = mc(campaign, out, "--threads", threads)
+        assert r.returncode == 0, r.stderr
+        outs.append(out)
+    for name in ("runs.csv", "summary.json", "campaign.yaml"):
+        assert (outs[0] / name).read_bytes() == (outs[1] / name).read_bytes(), name
+    header, rows = read_rows(outs[0] / "runs.csv")
+    assert header[:2] == ["run", "controller"]
+    assert header[2:15] == KEYS_6DOF            # the 13 sampled columns, in this order
+    assert header[15] == "status"
+    assert len(rows) == 6 * 2
+    assert [r["controller"] for r in rows] == ["thesis", "fast"] * 6
+    assert {r["status"] for r in rows} == {"ok"}
+    assert all(float(r["t_end"]) == 2 for r in rows)
+    c = {k: column(rows, k) for k in KEYS_6DOF}
+    lam = np.sqrt(c[KEYS_6DOF[0]] ** 2 + c[KEYS_6DOF[1]] ** 2 + c[KEYS_6DOF[2]] ** 2)
+    sig = np.sqrt(c[KEYS_6DOF[3]] ** 2 + c[KEYS_6DOF[4]] ** 2 + c[KEYS_6DOF[5]] ** 2)
+    qw, qx, qy, qz = (c[k] for k in KEYS_6DOF[6:10])
+    assert lam.max() <= 0.5 and sig.max() <= 1
+    assert np.allclose(qw ** 2 + qx ** 2 + qy ** 2 + qz ** 2, 1, atol=1e-14)
+    # r3 = R(q) ez: its z component 1 - 2 (qx^2 + qy^2) = cos(tilt) >= cos(0.6)
+    assert (1 - 2 * (qx ** 2 + qy ** 2)).min() >= math.cos(0.6) - 1e-12
+    assert np.all(np.hypot(c[KEYS_6DOF[10]], c[KEYS_6DOF[11]]) <= 1)
+    assert np.all(c[KEYS_6DOF[12]] == 0)
+    # both controllers ran on the same samples (paired), with different results
+    assert np.array_equal(lam[0::2], lam[1::2])
+    cost = column(rows, "cost_mu")
+    assert np.all(np.isfinite(cost)) and not np.array_equal(cost[0::2], cost[1::2])
+
+
+QUATERNION_STATES = """scenario: template.yaml
+controllers:
+  fl: {}
+runs: 4
+sampling:
+  - type: states
+    values:
+      - {lambda_x: 0.2, qw: 2, qx: 0.25}
+      - {lambda_x: 0.2, qw: 1, qx: 0.125}
+      - {lambda_x: 0.2, qw: 0}
+      - {lambda_x: 0.2, qw: 1, qx: 0.125}
+  - {type: list, key: model.mass, values: [2, 2, 2, 0]}
+metrics: [cost_mu]
+"""
+
+
+def test_6dof_sampled_quaternion_is_normalised_and_bad_values_are_invalid(tmp_path):
+    # upright template (its quaternion (1, 0, 0, 0)): the states set qw and qx, qy = qz = 0
+    (tmp_path / "template.yaml").write_text(
+        TEMPLATE_6DOF.replace("duration: 2", "duration: 0.5")
+        .replace("{x: 0.5, y: -0.3, z: 0.2, roll: 0.1, pitch: -0.05, yaw: 0}", "{x: 0.5}"))
+    campaign = tmp_path / "quaternion.yaml"
+    campaign.write_text(QUATERNION_STATES)
+    r = mc(campaign, tmp_path / "out")
+    assert r.returncode == 0, r.stderr
+    header, rows = read_rows(tmp_path / "out" / "runs.csv")
+    assert header[2:6] == ["initial_state.lambda_x", "initial_state.qw", "initial_state.qx",
+                           "model.mass"]
+    # (2, 1/4, 0, 0) and (1, 1/8, 0, 0) are the same attitude once normalised: the same run
+    assert [r["status"] for r in rows] == ["ok", "ok", "invalid", "invalid"]  # q = 0; mass 0
+    metrics = [k for k in header[6:] if k != "status"]
+    assert [rows[0][k] for k in metrics] == [rows[1][k] for k in metrics]
+
+
+# (template, sampler, message fragment)
+BAD_6DOF = [
+    (TEMPLATE_PVTOL, "thesis-3.64-6dof", "template's model is pvtol"),
+    (TEMPLATE_6DOF, "thesis-3.64", "template's model is symmetric-vtol (6DOF); use thesis-3.64-6dof"),
+]
+
+
+@pytest.mark.parametrize("template,sampler,fragment", BAD_6DOF, ids=["6dof_on_pvtol", "pvtol_on_6dof"])
+def test_sampler_for_the_other_model_exits_2_naming_file_line_column(tmp_path, template, sampler,
+                                                                   fragment):
+    campaign = write_6dof(tmp_path, template, sampler)
+    text = campaign.read_text().splitlines()
+    line = next(i for i, l in enumerate(text) if "type: thesis" in l) + 1
+    col = text[line - 1].index("thesis") + 1
+    out = tmp_path / "out"
+    r = mc(campaign, out)
+    assert r.returncode == 2, r.stderr
+    first = r.stderr.splitlines()[0]
+    assert first.startswith(f"{campaign}:{line}:{col}: sampling[0].type: "), first
     assert fragment in first, first
     assert not out.exists()
     assert r.stdout == ""
