@@ -194,9 +194,11 @@ TEST(Vtol6Scenario, TableListsTheModelsWithUnits) {
   EXPECT_EQ(find_component_for_model("initial_state", "vtol6")->name, "rigid-body");
   EXPECT_EQ(find_component_for_model("initial_state", "pvtol")->name, "");
   EXPECT_EQ(find_component_for_model("initial_state", "symmetric-vtol")->find("omega_z")->units, "rad/s");
-  // campaign sampling refuses the PVTOL keys on a 6DOF scenario
+  // campaign sampling refuses the PVTOL-only keys on a 6DOF scenario (initial_state.x is a 6DOF
+  // key too: the CG position)
   Scenario s = load_scenario_text(kVtol6, "test.yaml");
-  EXPECT_FALSE(set_scenario_number(s, "initial_state.x", 1.0).empty());
+  EXPECT_FALSE(set_scenario_number(s, "initial_state.theta", 1.0).empty());
+  EXPECT_TRUE(set_scenario_number(s, "initial_state.x", 1.0).empty());
 }
 
 }  // namespace

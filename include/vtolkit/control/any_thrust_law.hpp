@@ -34,6 +34,20 @@ struct AnyThrustLaw {
       else return S(1);
     });
   }
+  // 6DOF overloads (thrust per unit mass along r3, see thrust_law.hpp)
+  VTOLKIT_ALWAYS_INLINE S value(const Vec3<S>& F, const Vec3<S>& r3) const noexcept {
+    return dispatch([&](const auto& l) { return l.value(F, r3); });
+  }
+  VTOLKIT_ALWAYS_INLINE S rate(const Vec3<S>& F, const Vec3<S>& F_dot, const Vec3<S>& r3,
+                               const Vec3<S>& r3_dot) const noexcept {
+    return dispatch([&](const auto& l) { return l.rate(F, F_dot, r3, r3_dot); });
+  }
+  S switching(const Vec3<S>& F, const Vec3<S>& r3) const noexcept {
+    return dispatch([&](const auto& l) -> S {
+      if constexpr (requires { l.switching(F, r3); }) return l.switching(F, r3);
+      else return S(1);
+    });
+  }
 
  private:
   /// A switch on the alternative's index: unlike std::visit (a table of function pointers in
