@@ -104,8 +104,12 @@ std::vector<ComponentSpec> build() {
   for (const ParamSpec& p : aero_param_specs()) v.back().params.push_back(p);  // model.aero (2.49)-(2.57)
   v.push_back(
       {"controller", "cascade",
-       "Cascade: virtual control -> inversion (k1, k2) -> thrust law -> roll backstepping.",
-       "Ch. 3 (3.17)-(3.37), (3.56), (3.62), (3.69)-(3.70); Ch. 4 (4.2), (4.14)-(4.17), (4.18)-(4.24), (4.44)-(4.45)",
+       "Cascade: virtual control -> inversion (k1, k2) -> thrust law -> roll backstepping. "
+       "6DOF (symmetric-vtol, Chapter 5): inversion to thrust and thrust direction r3d, attitude "
+       "backstepping of r3 (angles or sphere), tau_z = -k wz; horizontal axes take the c11/c12 "
+       "gains, the vertical axis c21/c22; b0 defaults to g/2.",
+       "Ch. 3 (3.17)-(3.37), (3.56), (3.62), (3.69)-(3.70); Ch. 4 (4.2), (4.14)-(4.17), (4.18)-(4.24), "
+       "(4.44)-(4.45); Ch. 5 (spec chapters5-7.md sections 2-3, docs/chapter5.md)",
        {choice("thrust_law", "modified-nonnegative",
                {"conventional", "modified", "modified-nonnegative", "weighted",
                 "weighted-nonnegative"},
@@ -136,9 +140,30 @@ std::vector<ComponentSpec> build() {
         positive("gains.d1", "1.0", "1/s^2", "roll-error stiffness (3.25)"),
         positive("gains.d2", "2.0", "1/s", "roll-error damping (3.25)"),
         nonnegative("epsilon", "model.epsilon", "m",
-                    "coupling assumed by the controller (model mismatch studies)"),
-        positive("gravity", "model.gravity", "m/s^2", "g assumed by the controller")}});
-  v.back().models = {"pvtol"};
+                    "coupling assumed by the controller (model mismatch studies; PVTOL only)"),
+        positive("gravity", "model.gravity", "m/s^2", "g assumed by the controller"),
+        choice("attitude_error", "sphere", {"angles", "sphere"},
+               "6DOF: roll/pitch errors with exact linear dynamics (singular at pitch +-pi/2) | "
+               "geometric error on S^2, V' = -d2 |e_w|^2 (docs/chapter5.md)"),
+        nonnegative("yaw_damping", "0.02", "N m s", "6DOF: k of tau_z = -k wz (2.45)"),
+        choice("reference.type", "constant", {"constant", "step", "helix"},
+               "6DOF reference lambda_r(t) of the control point: position | position, then `to` "
+               "from `time` | centre + radius (cos, sin)(rate t + phase) + climb t Ez"),
+        num("reference.position.x", "0", "m", "6DOF reference: constant / step-before x"),
+        num("reference.position.y", "0", "m", "6DOF reference: constant / step-before y"),
+        num("reference.position.z", "0", "m", "6DOF reference: constant / step-before z"),
+        num("reference.to.x", "0", "m", "6DOF step reference: x from `time` on"),
+        num("reference.to.y", "0", "m", "6DOF step reference: y from `time` on"),
+        num("reference.to.z", "0", "m", "6DOF step reference: z from `time` on"),
+        nonnegative("reference.time", "1.0", "s", "6DOF step reference: step time"),
+        num("reference.centre.x", "0", "m", "6DOF helix: centre x"),
+        num("reference.centre.y", "0", "m", "6DOF helix: centre y"),
+        num("reference.centre.z", "0", "m", "6DOF helix: centre z at t = 0"),
+        nonnegative("reference.radius", "1.0", "m", "6DOF helix: radius"),
+        num("reference.rate", "0.5", "rad/s", "6DOF helix: angular rate"),
+        num("reference.phase", "0", "rad", "6DOF helix: phase at t = 0"),
+        num("reference.climb", "0", "m/s", "6DOF helix: vertical speed (0 = circle)")}});
+  v.back().models = {"pvtol", "symmetric-vtol"};
   v.push_back(
       {"controller", "feedback-linearisation",
        "Input-output feedback linearisation at the CG, the non-minimum-phase baseline: outputs "

@@ -1,5 +1,7 @@
 #include "registry/registry.hpp"
 
+#include "registry/cascade6_registry.hpp"
+
 #include <stdexcept>
 #include <type_traits>
 
@@ -159,6 +161,7 @@ RunResult run_typed(const Scenario& s, bool record_series) {
 }  // namespace
 
 RunResult run_scenario(const Scenario& s, bool record_series) {
+  if (is_cascade6_run(s)) return run_cascade6(s, record_series);  // Chapter 5
   if (is_feedback_linearisation_run(s)) return run_feedback_linearisation(s, record_series);  // section 2.4
   if (s.model.type != "pvtol" || s.controller.type != "cascade")
     throw std::invalid_argument("no runner for model " + s.model.type + " with controller " +

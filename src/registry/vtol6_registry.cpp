@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "aero/aero_config.hpp"
+#include "registry/cascade6_registry.hpp"
 #include "registry/parameters.hpp"
 #include "vtolkit/sim/metrics.hpp"
 #include "vtolkit/sim/pvtol_closed_loop.hpp"
@@ -195,10 +196,11 @@ std::vector<std::string> pvtol_feedback_columns() {
 }
 
 bool is_feedback_linearisation_run(const Scenario& s) {
-  return s.controller.type == "feedback-linearisation" || is_rigid_body_model(s.model.type);
+  return s.controller.type == "feedback-linearisation";
 }
 
 std::vector<std::string> run_columns(const Scenario& s) {
+  if (is_cascade6_run(s)) return cascade6_columns(s);
   if (is_rigid_body_model(s.model.type)) {
     std::vector<std::string> c = vtol6_columns();
     if (s.model.aero && s.model.aero->enabled())

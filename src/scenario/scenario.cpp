@@ -403,6 +403,59 @@ void parse_feedback_linearisation(const Parser& P, const YAML::Node& n,
   sc.controller.feedback_linearisation = f;
 }
 
+/// controller.type cascade: the keys of the 6DOF cascade (Chapter 5) are refused for the PVTOL,
+/// the PVTOL-only ones for the 6DOF model; the 6DOF vertical bound b0 defaults to g/2.
+void parse_cascade_keys(const Parser& P, const YAML::Node& n, const std::map<std::string, YAML::Node>& v,
+                        Scenario& sc) {
+  static const char* const six_only[] = {
+      "attitude_error", "yaw_damping", "reference.type", "reference.position.x", "reference.position.y",
+      "reference.position.z", "reference.to.x", "reference.to.y", "reference.to.z", "reference.time",
+      "reference.centre.x", "reference.centre.y", "reference.centre.z", "reference.radius",
+      "reference.rate", "reference.phase", "reference.climb"};
+  if (!is_rigid_body_model(sc.model.type)) {
+    for (const char* k : six_only)
+      if (v.count(k))
+        P.fail(v.at(k), std::string("controller.") + k,
+               "applies to the 6DOF cascade only (model.type symmetric-vtol)");
+    return;
+  }
+  if (v.count("epsilon"))
+    P.fail(v.at("epsilon"), "controller.epsilon",
+           "applies to the PVTOL only (the 6DOF control point is c = Ixx/(m l) of the model)");
+  if (Parser::str(v, "deflection", "thesis") == "thesis-raw")
+    P.fail(v.at("deflection"), "controller.deflection",
+           "thesis-raw is the 2D law (4.45); the 3D h2 is continuous: expected one of: thesis, none");
+  ControllerConfig::Cascade6 c;
+  c.attitude_error = Parser::str(v, "attitude_error", c.attitude_error);
+  c.yaw_damping = Parser::number(v, "yaw_damping", c.yaw_damping);
+  c.reference = Parser::str(v, "reference.type", c.reference);
+  const char* axes[] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    c.position[i] = Parser::number(v, std::string("reference.position.") + axes[i], 0.0);
+    c.to[i] = Parser::number(v, std::string("reference.to.") + axes[i], 0.0);
+    c.centre[i] = Parser::number(v, std::string("reference.centre.") + axes[i], 0.0);
+  }
+  c.time = Parser::number(v, "reference.time", c.time);
+  c.radius = Parser::number(v, "reference.radius", c.radius);
+  c.rate = Parser::number(v, "reference.rate", c.rate);
+  c.phase = Parser::number(v, "reference.phase", c.phase);
+  c.climb = Parser::number(v, "reference.climb", c.climb);
+  const std::map<std::string, std::vector<std::string>> only = {
+      {"constant", {"reference.to.x", "reference.to.y", "reference.to.z", "reference.time", "reference.centre.x",
+                    "reference.centre.y", "reference.centre.z", "reference.radius", "reference.rate",
+                    "reference.phase", "reference.climb"}},
+      {"step", {"reference.centre.x", "reference.centre.y", "reference.centre.z", "reference.radius",
+                "reference.rate", "reference.phase", "reference.climb"}},
+      {"helix", {"reference.position.x", "reference.position.y", "reference.position.z", "reference.to.x",
+                 "reference.to.y", "reference.to.z", "reference.time"}}};
+  for (const auto& k : only.at(c.reference))
+    if (v.count(k))
+      P.fail(v.at(k), "controller." + k, "does not apply to reference.type " + c.reference);
+  if (!v.count("b0")) sc.controller.b0 = 0.5 * sc.controller.gravity.value_or(sc.model.gravity);
+  (void)n;
+  sc.controller.cascade6 = c;
+}
+
 /// initial_state of vtol6 / symmetric-vtol: CG or control point, angles or quaternion.
 RigidBodyInitialState parse_rigid_body_initial_state(const Parser& P, const YAML::Node& n,
                                                      const std::string& model_type) {
@@ -539,6 +592,7 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
     c.saturation = Parser::str(v, "saturation", c.saturation);
     c.repulsion = Parser::str(v, "repulsion", c.repulsion);
     c.deflection = Parser::str(v, "deflection", c.deflection);
+    if (c.type == "cascade") parse_cascade_keys(P, n, v, sc);
     const double g = c.gravity.value_or(sc.model.gravity);
     if (c.type == "cascade" && !(c.b0 < g))
       P.fail(v.count("b0") ? v.at("b0") : n, "controller.b0",

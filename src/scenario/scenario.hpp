@@ -53,6 +53,19 @@ struct ControllerConfig {
     double yaw_damping = 0.0;        ///< k of tau_z = -k wz [N m s]
   };
   std::optional<FeedbackLinearisation> feedback_linearisation;  ///< type feedback-linearisation
+  /// The 6DOF cascade of Chapter 5 (controller.type cascade on model.type symmetric-vtol); the
+  /// shared keys above (thrust_law, virtual_control, gains, ...) apply to it too.
+  struct Cascade6 {
+    std::string attitude_error = "sphere";  ///< "angles" | "sphere"
+    double yaw_damping = 0.02;              ///< k of tau_z = -k wz [N m s]
+    std::string reference = "constant";     ///< "constant" | "step" | "helix"
+    std::array<double, 3> position{};       ///< constant value / the step's value before `time` [m]
+    std::array<double, 3> to{};             ///< the step's value from `time` on [m]
+    double time = 1.0;                      ///< step time [s]
+    std::array<double, 3> centre{};         ///< helix centre [m]
+    double radius = 1.0, rate = 0.5, phase = 0.0, climb = 0.0;  ///< helix [m], [rad/s], [rad], [m/s]
+  };
+  std::optional<Cascade6> cascade6;
 };
 
 enum class Coordinates { control_point, centre_of_gravity };
