@@ -92,6 +92,11 @@ const std::vector<ReproductionInfo>& campaign_infos() {
        "Section 4.3.3: A, B, C x thrust laws on initial states aimed at the singularity and on "
        "the set (3.64)",
        "chapter4_aimed.yaml, chapter4_random.yaml"},
+      {"chapter5",
+       "Chapter 5 / spec section 2.6: does the modified non-negative thrust law beat the "
+       "conventional one in 6DOF? 10^3 states from the 6DOF analogue of (3.64), "
+       "{conventional, modified-nonnegative} x {sphere, angles}, both readings",
+       "scenarios/chapter5/table5_1.yaml"},
   };
   return c;
 }
@@ -316,6 +321,83 @@ ReproduceResult reproduce_chapter4(const ReproduceOptions& o) {
   return res;
 }
 
+ReproduceResult reproduce_chapter5(const ReproduceOptions& o) {
+  ReproduceResult res;
+  res.output_dir = o.output_dir;
+  const std::string campaign = (fs::path(o.source_dir) / "scenarios" / "chapter5" / "table5_1.yaml").string();
+  struct Cost {
+    const char* metric;
+    const char* title;
+    double conv, mod, win;  // Table 3.1 (3DOF), for comparison
+  };
+  const Cost costs[] = {{"cost_mu", "int |mu| dt", 27.67, 8.65, 70.8},
+                        {"cost_u1", "int (|Tz|/m - g) dt", 37.21, 1.14, 81.4},
+                        {"cost_u2", "int |u2| dt", 12.68, 11.05, 53.7},
+                        {"cost_total", "sum", 77.56, 20.84, 91.0}};
+  std::ostringstream t;
+  char line[512];
+  for (const char* reading : {"radius-angle", "area"}) {
+    const CampaignSpec spec = load_campaign_file(campaign, {{"sampling.0.reading", reading}});
+    CampaignOptions co;
+    co.output_dir = (fs::path(o.output_dir) / reading).string();
+    co.threads = o.threads;
+    run_campaign(spec, co);
+    res.files.push_back(co.output_dir + "/runs.csv");
+    res.files.push_back(co.output_dir + "/summary.json");
+    const nlohmann::json j = read_json(co.output_dir + "/summary.json");
+    const auto& st = j["statistics"];
+    t << "6DOF analogue of Table 3.1, " << reading << " reading (" << spec.runs
+      << " paired runs; mean (median); modified wins % [95% CI] over the runs both completed)\n";
+    std::snprintf(line, sizeof line, "%-22s | %-22s | %-50s | %-50s\n", "cost", "Table 3.1 (3DOF)",
+                  "sphere error: conventional / modified", "angles error: conventional / modified");
+    t << line << std::string(154, '-') << "\n";
+    for (const auto& c : costs) {
+      std::string cells[2];
+      const char* errs[] = {"sphere", "angles"};
+      for (int k = 0; k < 2; ++k) {
+        const std::string a = std::string("conventional-") + errs[k], b = std::string("modified-nonnegative-") + errs[k];
+        const auto& ca = st["controllers"][a]["metrics"][c.metric];
+        const auto& cb = st["controllers"][b]["metrics"][c.metric];
+        double win = NAN, lo = NAN, hi = NAN;
+        for (const auto& p : st["pairs"]) {
+          const bool ab = p["a"] == a && p["b"] == b, ba = p["a"] == b && p["b"] == a;
+          if (!ab && !ba) continue;
+          const auto& m = p["metrics"][c.metric];
+          win = jnum(m["b_win_percent"]);
+          lo = jnum(m["b_win_percent_ci95"][0]);
+          hi = jnum(m["b_win_percent_ci95"][1]);
+          if (ba) {
+            win = 100 - win;
+            const double l = 100 - hi;
+            hi = 100 - lo;
+            lo = l;
+          }
+        }
+        cells[k] = fmt(jnum(ca["mean"])) + " (" + fmt(jnum(ca["median"])) + ") / " + fmt(jnum(cb["mean"])) + " (" +
+                   fmt(jnum(cb["median"])) + ") / " + fmt(win, 3) + "% [" + fmt(lo, 3) + ", " + fmt(hi, 3) + "]";
+      }
+      std::snprintf(line, sizeof line, "%-22s | %5.2f / %5.2f / %4.1f%% | %-50s | %-50s\n", c.title, c.conv, c.mod, c.win,
+                    cells[0].c_str(), cells[1].c_str());
+      t << line;
+    }
+    t << "run status:";
+    for (const auto& v : spec.controllers) {
+      t << " " << v.label << " {";
+      bool first = true;
+      for (auto it = st["controllers"][v.label]["status"].begin(); it != st["controllers"][v.label]["status"].end(); ++it) {
+        t << (first ? "" : ", ") << it.key() << " " << it.value().get<double>();
+        first = false;
+      }
+      t << "}";
+    }
+    t << "\n\n";
+  }
+  t << "g = 1, m = 1, all poles at -1, 40 s, dopri5 rtol = atol = 1e-9 (docs/chapter5.md, Results); "
+       "files under " << o.output_dir << "\n";
+  res.report = t.str();
+  return res;
+}
+
 }  // namespace
 
 std::string default_source_dir() {
@@ -343,6 +425,7 @@ ReproduceResult reproduce(const std::string& name, const ReproduceOptions& optio
     if (f.info.name == name) return reproduce_figure(f, o);
   if (name == "table-3.1") return reproduce_table_3_1(o);
   if (name == "chapter4") return reproduce_chapter4(o);
+  if (name == "chapter5") return reproduce_chapter5(o);
   if (name == "fig2.12") return reproduce_fig_2_12(o);
   std::string names;
   for (const auto& r : reproductions()) names += (names.empty() ? "" : ", ") + r.name;
