@@ -363,6 +363,124 @@ TEST(Cascade6Tracking, HelixAndStepReferences) {
   }
 }
 
+// ---- added dynamics in 3D (spec section 3) ---------------------------------------------------------
+
+// F of (4.23) with the 3D h2: zero outside |s| < c0 g and continuous through it (f(c0 g) = 0);
+// inside, F = f (h1 + h2) with h2 . v = 0 (all Prop. 4.3.1's storage argument needs), h2 normal to v
+// on the side away from the singular point, |h2| <= K; without deflection F is radial.
+TEST(Cascade6AddedDynamics, ForceProperties) {
+  DynamicVirtualControl6<double> dyn;
+  DynamicVirtualControl6<double> radial;
+  radial.deflect = false;
+  const double g = dyn.gravity, r = dyn.c0 * g;
+  std::mt19937 rng(55);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int inside = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    V3 sv(u(rng), u(rng), u(rng));
+    sv *= 1.2 * r;
+    const V3 value = sv - V3(0, 0, g);  // a_d_bar with s = sv
+    const V3 rate = V3(u(rng), u(rng), u(rng)) * 3.0;
+    const V3 F = dyn.force(value, rate), Fr = radial.force(value, rate);
+    const double n = sv.norm();
+    if (n >= r) {
+      EXPECT_EQ(F.norm(), 0.0);
+      continue;
+    }
+    ++inside;
+    const double f = dyn.magnitude(n);
+    const V3 h1 = sv / n, h2 = F / f - h1;
+    EXPECT_NEAR(h2.dot(rate), 0.0, 1e-9 * (1 + rate.norm()));
+    EXPECT_LE(h2.norm(), dyn.K * (1 + 1e-9));
+    EXPECT_GE(h2.dot(h1), -1e-12);  // away from the singular point
+    EXPECT_NEAR((Fr - h1 * f).norm(), 0.0, 1e-12 * (1 + f));
+  }
+  EXPECT_GT(inside, 500);
+  // continuity at the boundary and at v -> 0
+  const V3 rate(0.3, -0.2, 0.1);
+  for (double eps : {1e-3, 1e-6, 1e-9}) {
+    const V3 value = V3(r * (1 - eps), 0, 0) - V3(0, 0, g);
+    EXPECT_LT(dyn.force(value, rate).norm(), 1e3 * eps);
+    const V3 inner = V3(0.3 * r, 0.1 * r, 0) - V3(0, 0, g);
+    EXPECT_NEAR((dyn.force(inner, rate * eps) - radial.force(inner, rate)).norm(), 0.0, 1e2 * eps * dyn.K);
+  }
+}
+
+// Prop. 4.3.1 in 3D along trajectories aimed at the singularity: the Fig. 4.2 start (g = 1, at rest,
+// upright, conventional law) lambda = k (-1.285, 0, 1.285) rotated by rot in the x-z plane, and
+// pushed out of that plane by lambda_y. The plain law's a_d passes close to -g Ez; the added
+// dynamics keep s = a_d_bar + g Ez away from 0 and cut the peak lateral angular acceleration.
+// In the plane (k = 1, rot = 0, lambda_y = 0) this is Fig. 4.2 itself: the PVTOL's values are
+// peak |u2| 1488 (A) and 62.4 (C) (tests/regression/chapter4_test.cpp).
+TEST(Cascade6AddedDynamics, AimedStatesStayOffTheSingularity) {
+  const Vehicle6 veh{1.0, 1.0, 0.02, 0.01, 0.1};
+  const double c = veh.Ixx / (veh.mass * veh.l);
+  int close = 0;
+  for (double k : {0.9, 1.0, 1.1})
+    for (double rot : {-0.05, 0.0, 0.05})
+      for (double ly : {0.0, 0.05}) {
+        const V3 lam(k * 1.285 * (-std::cos(rot) - std::sin(rot)), ly, k * 1.285 * (std::cos(rot) - std::sin(rot)));
+        double min_s[2] = {1e9, 1e9}, peak_u2[2] = {0, 0};
+        RunStatus status[2];
+        auto run = [&]<class VC>(int which) {
+          const auto loop = make_loop6<VC, SphereAttitudeBackstepping<double>>({LawKind::conventional, 1}, veh, 0.5);
+          auto x = loop.initial_state(state6(lam, V3::Zero(), 0, 0, 0, V3::Zero(), c));
+          SimulationOptions o;
+          o.duration = 15;
+          o.sample_period = 1e-3;
+          o.max_steps = 50000;
+          status[which] = simulate(loop, x, o, [&](double, const auto&, const auto& out) {
+            V3 sv = out.diag.a_d;
+            sv.z() += veh.gravity;
+            min_s[which] = std::min(min_s[which], sv.norm());
+            peak_u2[which] = std::max(peak_u2[which], std::hypot(out.input.torque.x(), out.input.torque.y()) / veh.Ixx);
+          }, [](double, const auto&, const auto&) {}).status;
+        };
+        run.template operator()<PlainVirtualControl6<double>>(0);
+        run.template operator()<DynamicVirtualControl6<double>>(1);
+        std::printf("  k %.1f rot %+.2f lambda_y %.2f: plain %-3s min|s| %.4f peak|u2| %8.4g | dynamic %-3s min|s| %.4f peak|u2| %8.4g\n",
+                    k, rot, ly, to_string(status[0]), min_s[0], peak_u2[0], to_string(status[1]), min_s[1], peak_u2[1]);
+        EXPECT_EQ(status[1], RunStatus::ok);
+        EXPECT_GE(min_s[1], std::min(min_s[0], 0.25));
+        if (min_s[0] < 0.1) {
+          ++close;
+          EXPECT_GT(min_s[1], 0.25);
+          EXPECT_LT(peak_u2[1] * 5, peak_u2[0]);
+        }
+        if (k == 1.0 && rot == 0.0 && ly == 0.0) {
+          EXPECT_NEAR(peak_u2[0], 1488, 15);
+          EXPECT_NEAR(peak_u2[1], 62.4, 1.0);
+        }
+      }
+  EXPECT_GE(close, 6);
+}
+
+// Sampled-data control (the flight-software mode: update() at a fixed rate, inputs held) converges
+// to the continuous closed loop as the rate grows.
+TEST(Cascade6Sampled, ConvergesToTheContinuousLoop) {
+  const Vehicle6 veh;
+  const double c = veh.Ixx / (veh.mass * veh.l);
+  const auto loop = make_loop6<DynamicVirtualControl6<double>, SphereAttitudeBackstepping<double>>({LawKind::nonneg_modified, 1}, veh);
+  const RigidBodyState<double> s0 = state6(V3(1, -1, 0.5), V3(0.3, 0, 0), 1.0, 0.4, 0, V3(0.5, 0, 0), c);
+  auto final_of = [&](double rate) {
+    auto x = loop.initial_state(s0);
+    SimulationOptions o;
+    o.duration = 6;
+    o.sample_period = 0.5;
+    o.control_rate = rate;
+    o.integrator = Integrator::rk4;
+    o.fixed_step = rate > 0 ? 0.25 / rate : 1e-3;
+    const auto rep = simulate(loop, x, o, [](double, const auto&, const auto&) {}, [](double, const auto&, const auto&) {});
+    EXPECT_EQ(rep.status, RunStatus::ok);
+    return decltype(loop)::plant_state(x).position;
+  };
+  const V3 ref = final_of(0);
+  const double e100 = (final_of(100) - ref).norm(), e400 = (final_of(400) - ref).norm();
+  std::printf("  |x(6) - continuous|: 100 Hz %.3g m, 400 Hz %.3g m\n", e100, e400);
+  EXPECT_LT(e400, e100);
+  EXPECT_LT(e400, 1e-2);
+}
+
 // ---- scalar types ------------------------------------------------------------------------------
 
 TEST(Cascade6Scalar, FloatAgreesWithDouble) {
