@@ -887,3 +887,85 @@ def aero_surfaces(surfaces, curve=None, table=None, *, fig=None, title=None):
 
 
 __all__ += ["aero_surfaces", "cross_flow_curve"]
+
+
+# ---------------------------------------------------------------------------------------------
+# the 6DOF cascade of Chapter 5 (vtolkit run of a symmetric-vtol cascade scenario)
+# ---------------------------------------------------------------------------------------------
+
+CASCADE6_COLUMNS = ("t", "lambda_x", "lambda_y", "lambda_z", "ref_x", "ref_y", "ref_z", "mu_norm",
+                    "error_angle", "tilt", "T_z", "k1", "T_x", "T_y", "lyapunov")
+
+
+def cascade6_histories(results, *, tmax=None, title=None, fig=None):
+    """Time histories of 6DOF cascade runs (Chapter 5), one colour per run: the control point
+    against its reference, |mu| (log scale), the angle between r3 and r3d and the tilt, the primary
+    thrust Tz beside the desired thrust k1 = m|F|, the lateral thrusts, and the attitude Lyapunov
+    value V (non-increasing for the sphere error: docs/chapter5.md)."""
+    runs = _runs(results)
+    for r in runs:
+        _need(r, CASCADE6_COLUMNS, "the 6DOF cascade time histories")
+    fig = _new_figure(fig, figsize=(13, 8), layout="constrained")
+    axes = fig.subplots(2, 3, sharex=True)
+    for i, r in enumerate(runs):
+        colour = f"C{i}"
+        t = r["t"]
+        keep = t <= tmax if tmax is not None else np.ones_like(t, dtype=bool)
+        t = t[keep]
+        for axis, style in zip("xyz", ("-", "--", ":")):
+            axes[0, 0].plot(t, r[f"lambda_{axis}"][keep], style, color=colour,
+                            label=f"{r.label}: lambda_{axis}" if len(runs) > 1 else f"lambda_{axis}")
+            axes[0, 0].plot(t, r[f"ref_{axis}"][keep], style, color="0.6", lw=0.8)
+        axes[0, 1].semilogy(t, np.maximum(r["mu_norm"][keep], 1e-16), color=colour, label=r.label)
+        axes[0, 2].plot(t, r["error_angle"][keep], color=colour, label=f"{r.label}: angle(r3, r3d)")
+        axes[0, 2].plot(t, r["tilt"][keep], "--", color=colour, label=f"{r.label}: tilt")
+        axes[1, 0].plot(t, r["T_z"][keep], color=colour, label=f"{r.label}: T_z")
+        axes[1, 0].plot(t, r["k1"][keep], ":", color=colour, label=f"{r.label}: k1 = m|F|")
+        axes[1, 1].plot(t, r["T_x"][keep], color=colour, label=f"{r.label}: T_x")
+        axes[1, 1].plot(t, r["T_y"][keep], "--", color=colour, label=f"{r.label}: T_y")
+        axes[1, 2].semilogy(t, np.maximum(r["lyapunov"][keep], 1e-16), color=colour, label=r.label)
+    titles = ["control point lambda [m] (grey: reference)", "|mu| = |[lambda - lambda_r; sigma - lambda_r']|",
+              "thrust-axis error and tilt [rad]", "primary thrust [N]", "lateral thrusts [N]",
+              "attitude Lyapunov value V"]
+    for ax, ttl in zip(axes.flat, titles):
+        ax.set_title(ttl, fontsize=10)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    for ax in axes[1]:
+        ax.set_xlabel("t [s]")
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+def path3d(results, *, every=None, tmax=None, title=None, fig=None):
+    """The control point's path in 3D (with its reference, grey), one colour per run; `every`
+    [s] marks the thrust axis r3 at the CG (columns x, y, z, qw..qz) at that interval."""
+    runs = _runs(results)
+    for r in runs:
+        _need(r, ("t", "lambda_x", "lambda_y", "lambda_z", "ref_x", "ref_y", "ref_z"), "the 3D path")
+    fig = _new_figure(fig, figsize=(7, 6), layout="constrained")
+    ax = fig.add_subplot(projection="3d")
+    for i, r in enumerate(runs):
+        t = r["t"]
+        keep = t <= tmax if tmax is not None else np.ones_like(t, dtype=bool)
+        ax.plot(r["lambda_x"][keep], r["lambda_y"][keep], r["lambda_z"][keep], color=f"C{i}", label=r.label)
+        ax.plot(r["ref_x"][keep], r["ref_y"][keep], r["ref_z"][keep], color="0.6", lw=0.8)
+        if every and all(c in r for c in ("x", "y", "z", "qw", "qx", "qy", "qz")):
+            t0 = 0.0
+            for k in np.flatnonzero(keep):
+                if t[k] + 1e-9 < t0:
+                    continue
+                t0 = t[k] + every
+                w, x, y, z = (r[c][k] for c in ("qw", "qx", "qy", "qz"))
+                r3 = np.array([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)])
+                p = np.array([r["x"][k], r["y"][k], r["z"][k]])
+                q = p + 0.5 * r3
+                ax.plot([p[0], q[0]], [p[1], q[1]], [p[2], q[2]], color=f"C{i}", lw=1.5, alpha=0.7)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.legend(fontsize=8)
+    if title:
+        ax.set_title(title)
+    return fig
