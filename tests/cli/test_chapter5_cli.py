@@ -49,6 +49,22 @@ def test_scenario_runs_and_its_columns_are_consistent(name, tmp_path):
     assert d["mu_norm"][0] > 0.5
 
 
+def test_cascade_in_wind_settles_at_a_plant_equilibrium(tmp_path):
+    """model.aero reaches the 6DOF cascade's plant: the final state balances thrust, drag and weight,
+    (Tz/m) r3 + A/m = g Ez, recomputed here from the CSV's quaternion, thrust and drag columns."""
+    out = tmp_path / "wind.csv"
+    r = run_cli("run", CH5 / "cylinder_wind.yaml", "-o", out)
+    assert r.returncode == 0, r.stderr
+    d = read_csv(out)
+    m, g = 2.0, 9.81
+    R = rotation(d["qw"][-1], d["qx"][-1], d["qy"][-1], d["qz"][-1])
+    drag = np.array([d["drag_x"][-1], d["drag_y"][-1], d["drag_z"][-1]])
+    residual = d["T_z"][-1] / m * R[:, 2] + drag / m - np.array([0.0, 0.0, g])
+    assert np.abs(residual).max() < 1e-3
+    assert drag[0] > 4.0  # the wind blows along +Ex: the drag is large and downwind
+    assert d["lambda_x"][-1] > 1.0  # the vehicle is pushed downwind of the set-point
+
+
 @pytest.mark.parametrize("model, key, value, expected", [
     ("pvtol", "controller.attitude_error", "sphere", "applies to the 6DOF cascade only"),
     ("6dof", "controller.epsilon", "0.1", "applies to the PVTOL only"),
