@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cascade6_support.hpp"
+#include "vtolkit/control/sampled_cascade6.hpp"
 
 namespace vtolkit::test {
 namespace {
@@ -479,6 +480,73 @@ TEST(Cascade6Sampled, ConvergesToTheContinuousLoop) {
   std::printf("  |x(6) - continuous|: 100 Hz %.3g m, 400 Hz %.3g m\n", e100, e400);
   EXPECT_LT(e400, e100);
   EXPECT_LT(e400, 1e-2);
+}
+
+// The firmware form: SampledCascade6<Cascade6Controller<float, ...>>::update at 200 Hz on a plant
+// integrated here with RK4 under zero-order hold, against simulate()'s sampled-data mode in double
+// (the same update rules): the two trajectories agree to float precision.
+TEST(Cascade6Sampled, FloatFirmwareLoopMatchesTheSampledSimulation) {
+  const Vehicle6 veh;
+  const double c = veh.Ixx / (veh.mass * veh.l);
+  const double rate = 200, dt = 1 / rate, duration = 5;
+  const RigidBodyState<double> s0 = state6(V3(1, -0.5, 0.5), V3(0.2, 0.1, 0), 0.8, -0.3, 0.2, V3(0.3, -0.2, 0), c);
+  // reference: simulate() in sampled-data mode
+  const auto loop = make_loop6<DynamicVirtualControl6<double>, SphereAttitudeBackstepping<double>>({LawKind::nonneg_modified, 1}, veh);
+  auto x = loop.initial_state(s0);
+  SimulationOptions o;
+  o.duration = duration;
+  o.sample_period = duration;
+  o.control_rate = rate;
+  o.integrator = Integrator::rk4;
+  o.fixed_step = dt / 4;
+  ASSERT_EQ(simulate(loop, x, o, [](double, const auto&, const auto&) {}, [](double, const auto&, const auto&) {}).status,
+            RunStatus::ok);
+  const RigidBodyState<double> ref = decltype(loop)::plant_state(x);
+  // firmware: float controller, plant in double
+  using CF = Cascade6Controller<float, DynamicVirtualControl6<float>, AnyThrustLaw<float>, SphereAttitudeBackstepping<float>>;
+  CF kf;
+  kf.vehicle = SymmetricVtolParams<float>{1.0f, 9.81f, 0.02f, 0.01f, 0.1f, 1.0f};
+  kf.thrust_law = make_law<float>({LawKind::nonneg_modified, 1});
+  kf.yaw_damping = 0.02f;
+  SampledCascade6<CF> fw(kf);
+  const Vtol6<double> plant{general_params(veh.params())};
+  RigidBodyState<double> s = s0;
+  using Arr = std::array<double, RigidBodyState<double>::size>;
+  for (int k = 0; k < static_cast<int>(duration * rate + 0.5); ++k) {
+    RigidBodyState<float> sf;
+    sf.position = s.position.cast<float>();
+    sf.velocity = s.velocity.cast<float>();
+    sf.attitude = Quaternion<float>{float(s.attitude.w), float(s.attitude.x), float(s.attitude.y), float(s.attitude.z)};
+    sf.body_rate = s.body_rate.cast<float>();
+    CF::Output out;
+    ASSERT_TRUE(fw.update(sf, float(dt), out)) << "k=" << k;
+    Vtol6Input<double> u;
+    u.thrust = out.input.thrust;
+    u.torque = out.input.torque.cast<double>();
+    auto f = [&](const Arr& a) {
+      Arr d;
+      plant.derivative(RigidBodyState<double>::read(a.begin()), u).write(d.begin());
+      return d;
+    };
+    Arr a;
+    s.write(a.begin());
+    for (int sub = 0; sub < 4; ++sub) {  // RK4, four steps per control period as above
+      const double h = dt / 4;
+      Arr k1 = f(a), t1, t2, t3;
+      for (std::size_t i = 0; i < a.size(); ++i) t1[i] = a[i] + 0.5 * h * k1[i];
+      Arr k2 = f(t1);
+      for (std::size_t i = 0; i < a.size(); ++i) t2[i] = a[i] + 0.5 * h * k2[i];
+      Arr k3 = f(t2);
+      for (std::size_t i = 0; i < a.size(); ++i) t3[i] = a[i] + h * k3[i];
+      Arr k4 = f(t3);
+      for (std::size_t i = 0; i < a.size(); ++i) a[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    }
+    s = RigidBodyState<double>::read(a.begin());
+  }
+  EXPECT_NEAR(fw.time(), duration, 1e-4);
+  EXPECT_LT((s.position - ref.position).norm(), 1e-3);
+  EXPECT_LT((s.velocity - ref.velocity).norm(), 1e-3);
+  EXPECT_GT((ref.position - s0.position).norm(), 0.5);  // a non-trivial trajectory
 }
 
 // ---- scalar types ------------------------------------------------------------------------------
