@@ -84,6 +84,30 @@ TEST(Cascade6ThrustLaws, WeightedLimits) {
     }
 }
 
+// The angles error reports `singular` (instead of grinding through 1/cos rates) within its
+// tolerance of the pitch singularity (cos theta < 1e-3) and of r3d = +-Ex (phi_d undefined); the
+// sphere error has no such states.
+TEST(Cascade6Attitude, AnglesReportTheirSingularitiesTheSphereDoesNot) {
+  const EulerAttitudeBackstepping<double> angles;
+  const SphereAttitudeBackstepping<double> sphere;
+  DesiredThrustDirection<double> up;  // r3d = Ez, at rest
+  const V3 w(0.1, -0.2, 0.0);
+  for (double pitch : {kPiD / 2 - 5e-4, -kPiD / 2 + 5e-4, kPiD / 2 - 2e-3}) {
+    const Mat3<double> R = rotation_from_euler(EulerAngles<double>{0.3, pitch, 0.2});
+    const bool near = std::cos(pitch) < 1e-3;
+    EXPECT_EQ(angles.compute(R, w, up).singular, near) << pitch;
+    EXPECT_FALSE(sphere.compute(R, w, up).singular);
+    EXPECT_TRUE(std::isfinite(sphere.compute(R, w, up).wx_dot));
+  }
+  DesiredThrustDirection<double> side;
+  side.r3d = V3(1, 2e-4, 3e-4).normalized();
+  const Mat3<double> R = rotation_from_euler(EulerAngles<double>{0.3, 0.2, 0.1});
+  EXPECT_TRUE(angles.compute(R, w, side).singular);
+  EXPECT_FALSE(sphere.compute(R, w, side).singular);
+  side.r3d = V3(1, 0.1, 0.1).normalized();
+  EXPECT_FALSE(angles.compute(R, w, side).singular);
+}
+
 // ---- closed-loop structure ---------------------------------------------------------------------
 
 struct Trace {

@@ -23,12 +23,16 @@
 //       w' = P_q w_d' - (q . w_d) q' - d1 e - d2 e_w         (w_d' = q_d x q_d'')
 //     makes P_q e_w' = -d1 e - d2 e_w and V' = -d2 |e_w|^2. In a vertical plane e = zeta Ex,
 //     e_w = zeta' Ex: zeta'' = -d1 zeta - d2 zeta', the PVTOL's roll loop (3.25), for |zeta| < pi.
-//     Guaranteed: V non-increasing; if V(0) < d1 pi^2 / 2 then theta_e < pi for all t and
-//     (theta_e, e_w) -> 0, exponentially (LaSalle on the compact sublevel set; locally the error
-//     is linear with poles of s^2 + d2 s + d1). Not guaranteed: from V(0) >= d1 pi^2 / 2 the error
-//     may pass through the antipode q = -q_d, where n is undefined (the topological obstruction of
-//     S^2: no continuous law is global). There n is chosen as the body axis r1 (deterministic);
-//     the exact antipodal rest state is an equilibrium of every continuous law on S^2, not of this one.
+//     Guaranteed: V non-increasing, so if V(0) < d1 pi^2 / 2 then theta_e < pi for all t. For a
+//     constant r3d, (theta_e, e_w) -> 0 (LaSalle on the compact sublevel set) and locally
+//     exponentially (poles of s^2 + d2 s + d1). For a moving r3d a cross-term Lyapunov function
+//     gives exponential convergence at a rate that depends on sup |r3d'|, which grows with the
+//     translational error: the growth-bound argument of the whole cascade is therefore not closed
+//     for this error (docs/chapter5.md, section 4). Not guaranteed: from V(0) >= d1 pi^2 / 2 the error
+//     may pass through the antipode q = -q_d, where n is undefined. No continuous feedback on S^2 is
+//     globally asymptotically stable (Bhat and Bernstein's obstruction); this law is discontinuous
+//     at the antipode only, where n is chosen as the body axis r1 (deterministic), so an exactly
+//     inverted start at rest still turns (tested).
 //
 // Both return (wx', wy'); Cascade6Controller converts them to Tx, Ty with the gyroscopic terms.
 // w' = wx' r1 + wy' r2 + wz (wx r2 - wy r1): the last term is subtracted in (B).

@@ -8,7 +8,9 @@
 //   h2 = K P_v h1 / |P_v h1|,   v = a_d_bar', P_v = I - v v^T / |v|^2     (spec section 3)
 // h2 is the unit normal to the motion v in the plane of (v, h1), on the side away from the
 // singular point; h2 . a_d_bar' = 0 is all the storage-function argument (4.25)-(4.28) needs, so
-// Prop. 4.3.1 (s != 0 for all t) carries over. In a plane h2 is (4.45).
+// Prop. 4.3.1 (s != 0 for all t) carries over. In a plane, outside the p_eps band below, h2 is
+// (4.45) on its approaching side (inside the band it acts as a saturated sign, not the 2D law's
+// Filippov profile).
 //
 // Degenerate points, decided deliberately (the spec suggests an arbitrary unit normal at h1 || v;
 // that makes F discontinuous, and the 2D law chattered at its discontinuities, see
@@ -16,8 +18,11 @@
 //   h2 = K min(1, |v|/v_eps) P_v h1 / max(|P_v h1|, p_eps)
 // so h2 -> 0 as v -> 0 (direction undefined) and as h1 becomes parallel to v (head-on approach or
 // retreat), and is unchanged elsewhere. h2 . v = 0 still holds, so the proof is untouched; where
-// h2 vanishes the radial h1 alone keeps s off 0. In 3D the set h1 || v is a line (codimension 2),
-// not a surface: there is no sliding mode and no switching surface to locate, unlike (4.45).
+// h2 vanishes the radial h1 alone keeps s off 0. Caution (docs/chapter5.md, section 5): the set
+// where s recedes head-on (h1 || v, h1 . v > 0) attracts - h2 alone drives the angle beta between
+// h1 and v by d/dt cos beta = sin beta (K f/|v| + |v| sin beta/|s|) - so the raw law has a sliding
+// mode on that codimension-2 set; the continuous version turns it into a stiff boundary layer
+// (rates ~ K f / (|v| p_eps)), resolved by step-size control, with no switching surface to locate.
 // F itself is continuous on |s| = c0 g because f(c0 g) = 0.
 #pragma once
 

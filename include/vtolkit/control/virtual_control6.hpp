@@ -85,7 +85,10 @@ template <class S>
 struct SaturatedVirtualControl6 {
   using Memory = NoMemory<S>;
   TranslationalGains6<S> gains;
-  S b0 = S(0.5);  ///< vertical bound, 0 < b0 < g [m/s^2]
+  /// vertical bound, 0 < b0 < g [m/s^2]; g/2 by default (the thesis's b0 = 0.5 at g = 1). As in
+  /// (4.14) phi takes a_dz unscaled, so b0 is also the small-signal slope: it scales the vertical
+  /// gains near hover (b0 = 4.9: vertical poles -0.53 and -9.28 instead of -1, -1).
+  S b0 = S(4.905);
   SaturationKind saturation = SaturationKind::tanh;
 
   Vec3<S> value(const TrackingError6<S>& x, const Memory&) const noexcept {
