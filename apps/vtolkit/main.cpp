@@ -42,18 +42,36 @@ std::string fmt(double v, int prec = 4) {
   return b;
 }
 
+/// The summary's names for the metrics, which differ by model (run_scenario's metric conventions:
+/// registry.hpp, vtol6_registry.hpp, cascade6_registry.hpp).
+struct SummaryLabels {
+  const char *u1_cost, *u2_cost, *u1, *u2, *turns;  ///< turns: null for 6DOF (final tilt instead)
+};
+
+SummaryLabels summary_labels(const Scenario& s) {
+  if (is_rigid_body_model(s.model.type)) {
+    if (s.controller.type == "cascade")  // u1 = Tz/m, u2 = lateral angular acceleration
+      return {"int(|Tz|/m-g)dt", "int|u2|dt (u2 = |(l Ty, l Tx)|/Ixx)", "Tz/m", "|u2|", nullptr};
+    return {"int(|Tz|/m-g)dt", "int|tau|dt", "Tz [N]", "|tau|", nullptr};  // u1 = Tz, u2 = |tau|
+  }
+  return {"int(|u1|-g)dt", "int|u2|dt", "u1", "|u2|", "roll turns"};
+}
+
 void print_summary(const Scenario& s, const RunResult& r, std::ostream& out) {
   const auto& m = r.metrics;
+  const SummaryLabels l = summary_labels(s);
   out << (s.name.empty() ? s.source : s.name) << ": status " << to_string(r.report.status)
       << " at t = " << fmt(r.report.t_end) << " s (" << r.report.steps << " steps, "
       << r.report.rhs_evaluations << " rhs evaluations, " << r.report.events << " events)\n";
-  out << "  int|mu|dt " << fmt(m.cost_mu) << "   int(|u1|-g)dt " << fmt(m.cost_u1)
-      << "   int|u2|dt " << fmt(m.cost_u2) << "   total " << fmt(m.cost_total) << "\n";
-  out << "  peak |mu| " << fmt(m.peak_mu) << "   u1(0) " << fmt(m.initial_u1) << "   u1 in ["
-      << fmt(m.min_u1) << ", " << fmt(m.peak_u1) << "]   max|u2| " << fmt(m.peak_abs_u2)
+  out << "  int|mu|dt " << fmt(m.cost_mu) << "   " << l.u1_cost << " " << fmt(m.cost_u1)
+      << "   " << l.u2_cost << " " << fmt(m.cost_u2) << "   total " << fmt(m.cost_total) << "\n";
+  out << "  peak |mu| " << fmt(m.peak_mu) << "   " << l.u1 << "(0) " << fmt(m.initial_u1) << "   " << l.u1
+      << " in [" << fmt(m.min_u1) << ", " << fmt(m.peak_u1) << "]   max" << l.u2 << " " << fmt(m.peak_abs_u2)
       << "   settle(|mu|<" << fmt(m.settle_tolerance) << ") "
       << (m.settle_time ? fmt(*m.settle_time) + " s" : std::string("not settled"))
-      << "   roll turns " << fmt(m.turns, 3) << "\n";
+      << (l.turns ? std::string("   ") + l.turns + " " + fmt(m.turns, 3)
+                  : std::string("   final tilt ") + fmt(m.final_theta, 3) + " rad")
+      << "\n";
 }
 
 /// An output target that cannot be written is bad input. Checked for every target before anything

@@ -47,6 +47,9 @@ def test_scenario_runs_and_its_columns_are_consistent(name, tmp_path):
     assert worst_angle < 1e-9
     assert d["mu_norm"][-1] < 0.05  # settled by the end
     assert d["mu_norm"][0] > 0.5
+    # the summary names the 6DOF metrics, not the PVTOL's
+    assert "int(|Tz|/m-g)dt" in r.stdout and "final tilt" in r.stdout, r.stdout
+    assert "roll turns" not in r.stdout and "int(|u1|-g)dt" not in r.stdout
 
 
 def test_cascade_in_wind_settles_at_a_plant_equilibrium(tmp_path):
