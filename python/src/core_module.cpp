@@ -24,6 +24,7 @@
 #include "campaign/campaign.hpp"
 #include "io/atomic_file.hpp"
 #include "io/run_output.hpp"
+#include "registry/cascade6_registry.hpp"
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
 #include "registry/vtol6_registry.hpp"
@@ -87,6 +88,22 @@ py::dict config_dict(const Scenario& s) {
   controller["gains"] = gains;
   controller["epsilon"] = c.epsilon.value_or(s.model.epsilon);  // as the registry resolves it
   controller["gravity"] = c.gravity.value_or(s.model.gravity);
+  if (c.cascade6) {  // the 6DOF cascade (Chapter 5)
+    const auto& c6 = *c.cascade6;
+    controller["attitude_error"] = c6.attitude_error;
+    controller["yaw_damping"] = c6.yaw_damping;
+    py::dict ref;
+    ref["type"] = c6.reference;
+    ref["position"] = c6.position;
+    ref["to"] = c6.to;
+    ref["time"] = c6.time;
+    ref["centre"] = c6.centre;
+    ref["radius"] = c6.radius;
+    ref["rate"] = c6.rate;
+    ref["phase"] = c6.phase;
+    ref["climb"] = c6.climb;
+    controller["reference"] = ref;
+  }
 
   const bool cg = s.initial_state.coordinates == Coordinates::centre_of_gravity;
   initial["coordinates"] = cg ? "centre_of_gravity" : "control_point";
@@ -169,6 +186,67 @@ PvtolState<double> cg_state(const double* v) { return {v[0], v[1], v[2], v[3], v
 ControlPointState<double> cp_state(const double* v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
 
 /// One step of the registry's PVTOL cascade, for users who write their own loop.
+/// The 6DOF cascade (Chapter 5) of a scenario, one evaluation at a time (registry evaluate_cascade6).
+struct Cascade6Evaluator {
+  Scenario scenario;
+
+  py::dict compute(const py::object& state, const py::object& memory, double t) const {
+    const Rows s = rows_of(state, 13, "state");
+    if (!s.single) throw py::value_error("state: expected one state of shape (13,)");
+    const double* v = s.row(0);
+    RigidBodyState<double> st = RigidBodyState<double>::read(v);
+    DynamicMemory6<double> m{};
+    if (!memory.is_none()) {
+      const Rows mr = rows_of(memory, 6, "memory");
+      if (!mr.single) throw py::value_error("memory: expected one memory vector of 6");
+      m = DynamicMemory6<double>::read(mr.row(0));
+    }
+    Cascade6Evaluation e;
+    {
+      py::gil_scoped_release nogil;
+      e = evaluate_cascade6(scenario, st, m, t);
+    }
+    const auto& o = e.out;
+    const auto& d = o.diag;
+    auto vec3 = [](const Vec3<double>& x) {
+      py::array_t<double> a(3);
+      for (int i = 0; i < 3; ++i) a.mutable_at(i) = x[i];
+      return a;
+    };
+    py::dict r;
+    r["T_z"] = o.input.thrust;
+    r["T_x"] = o.Tx;
+    r["T_y"] = o.Ty;
+    r["tau"] = vec3(o.input.torque);
+    r["tau_z"] = o.input.torque.z();
+    r["T_bar"] = d.T_bar;
+    r["T_bar_dot"] = d.T_bar_dot;
+    r["k1"] = d.k1;
+    r["a_d"] = vec3(d.a_d);
+    r["a_d_dot"] = vec3(d.a_d_dot);
+    r["r3d"] = vec3(d.r3d);
+    r["psi"] = vec3(d.psi);
+    r["psi_norm"] = d.psi_norm;
+    r["mu_norm"] = d.mu_norm;
+    r["error_angle"] = d.attitude.error_angle;
+    r["zeta1"] = d.attitude.zeta1;
+    r["zeta2"] = d.attitude.zeta2;
+    r["zeta1_dot"] = d.attitude.zeta1_dot;
+    r["zeta2_dot"] = d.attitude.zeta2_dot;
+    r["lyapunov"] = d.attitude.lyapunov;
+    r["reference"] = vec3(d.reference.p);
+    r["singular"] = o.singular;
+    py::array_t<double> mem(e.memory_size), rate(e.memory_size);
+    if (e.memory_size) {
+      m.write(mem.mutable_data());
+      o.memory_rate.write(rate.mutable_data());
+    }
+    r["memory"] = mem;
+    r["memory_rate"] = rate;
+    return r;
+  }
+};
+
 struct Controller {
   Scenario scenario;
   PvtolCascade law;
@@ -450,6 +528,26 @@ PYBIND11_MODULE(_core, m) {
       py::arg("record_series") = true,
       "Load a scenario (kind 'file' or 'text', overrides as CLI --set strings) and run it with the "
       "registry's run_scenario, without the GIL.");
+
+  py::class_<Cascade6Evaluator, std::shared_ptr<Cascade6Evaluator>>(
+      m, "Cascade6Controller", "The registry's 6DOF cascade controller (Chapter 5)")
+      .def(py::init([](const std::string& kind, const std::string& text, const std::string& source,
+                       const std::vector<std::string>& sets) {
+             auto c = std::make_shared<Cascade6Evaluator>();
+             c->scenario = load_without_gil(kind, text, source, sets);
+             if (!is_cascade6_run(c->scenario))
+               throw py::value_error(c->scenario.source + ": not a 6DOF cascade scenario (controller.type cascade on "
+                                     "model.type symmetric-vtol; model is " + c->scenario.model.type +
+                                     ", controller " + c->scenario.controller.type + ")");
+             return c;
+           }),
+           py::arg("kind"), py::arg("text"), py::arg("source"), py::arg("sets"))
+      .def("compute", &Cascade6Evaluator::compute, py::arg("state"), py::arg("memory") = py::none(),
+           py::arg("t") = 0.0)
+      .def_property_readonly("config", [](const Cascade6Evaluator& c) { return config_dict(c.scenario); })
+      .def_property_readonly("memory_size", [](const Cascade6Evaluator& c) {
+        return c.scenario.controller.virtual_control == "dynamic" ? 6 : 0;
+      });
 
   py::class_<Controller, std::shared_ptr<Controller>>(m, "Controller",
                                                       "The registry's PVTOL cascade controller")

@@ -27,7 +27,7 @@ missing.
 from ._errors import ScenarioError
 from ._result import Result
 from ._state import CG_NAMES, CONTROL_POINT_NAMES, INPUT_NAMES, MEMORY_NAMES
-from ._controller import Controller
+from ._controller import Cascade6Controller, Controller
 from ._model import Model
 from ._campaign import CampaignResult, campaign
 from . import _scenario
@@ -40,7 +40,7 @@ except ImportError as _exc:  # a source checkout without a build: plotting still
 else:
     _core_import_error = None
 
-__all__ = ["simulate", "reproduce", "reproductions", "Result", "Controller", "Model", "ScenarioError", "campaign",
+__all__ = ["simulate", "reproduce", "reproductions", "Result", "Controller", "Cascade6Controller", "Model", "ScenarioError", "campaign",
            "CampaignResult", "components", "columns", "resolve", "plot", "CG_NAMES", "CONTROL_POINT_NAMES", "INPUT_NAMES", "MEMORY_NAMES"]
 __version__ = "0.1.0"
 

@@ -49,17 +49,13 @@ VC make_virtual6(const ControllerConfig& c, double gravity) {
   return v;
 }
 
+/// The controller of a 6DOF cascade scenario (the model's parameters: exact knowledge).
 template <class VC, class Att>
-RunResult run_typed6(const Scenario& s, bool record_series) {
-  using Controller = Cascade6Controller<double, VC, AnyThrustLaw<double>, Att>;
-  using Loop = Vtol6CascadeClosedLoop<Controller, AppAeroVtol6>;
+Cascade6Controller<double, VC, AnyThrustLaw<double>, Att> make_cascade6(const Scenario& s) {
   const ControllerConfig& cc = s.controller;
   const ControllerConfig::Cascade6& c6 = *cc.cascade6;
   const RigidBodyModelConfig& rb = *s.model.rigid_body;
-  Loop loop;
-  loop.plant.params = make_vtol6_params(s.model);
-  configure_aero(loop.plant, s.model.aero.get());  // the plant feels the drag, the controller does not
-  Controller& k = loop.controller;
+  Cascade6Controller<double, VC, AnyThrustLaw<double>, Att> k;
   const double g = cc.gravity.value_or(s.model.gravity);
   k.vehicle.mass = rb.mass;
   k.vehicle.gravity = g;
@@ -72,6 +68,19 @@ RunResult run_typed6(const Scenario& s, bool record_series) {
   k.attitude.d2 = cc.d2;
   k.yaw_damping = c6.yaw_damping;
   k.reference = make_reference(c6);
+  return k;
+}
+
+template <class VC, class Att>
+RunResult run_typed6(const Scenario& s, bool record_series) {
+  using Controller = Cascade6Controller<double, VC, AnyThrustLaw<double>, Att>;
+  using Loop = Vtol6CascadeClosedLoop<Controller, AppAeroVtol6>;
+  Loop loop;
+  loop.plant.params = make_vtol6_params(s.model);
+  configure_aero(loop.plant, s.model.aero.get());  // the plant feels the drag, the controller does not
+  loop.controller = make_cascade6<VC, Att>(s);
+  Controller& k = loop.controller;
+  const RigidBodyModelConfig& rb = *s.model.rigid_body;
   typename Loop::State x = loop.initial_state(initial_rigid_body_state(s));
   const double c = k.offset(), m = rb.mass, ixx = rb.Ixx;
 
@@ -127,6 +136,35 @@ RunResult run_typed6(const Scenario& s, bool record_series) {
   return r;
 }
 
+template <class VC, class Att>
+Cascade6Evaluation evaluate_typed6(const Scenario& s, const RigidBodyState<double>& st,
+                                   const DynamicMemory6<double>& memory, double t) {
+  const auto k = make_cascade6<VC, Att>(s);
+  typename VC::Memory m{};
+  if constexpr (std::is_same_v<VC, DynamicVirtualControl6<double>>) m = memory;
+  const auto o = k.compute(st, m, t);
+  Cascade6Evaluation e;
+  e.out.input = o.input;
+  e.out.Tx = o.Tx;
+  e.out.Ty = o.Ty;
+  e.out.mu_norm = o.mu_norm;
+  e.out.diag = o.diag;
+  e.out.singular = o.singular;
+  if constexpr (std::is_same_v<VC, DynamicVirtualControl6<double>>) {
+    e.out.memory_rate = o.memory_rate;
+    e.memory_size = DynamicMemory6<double>::size;
+  }
+  return e;
+}
+
+template <class VC>
+Cascade6Evaluation evaluate_attitude(const Scenario& s, const RigidBodyState<double>& st,
+                                     const DynamicMemory6<double>& memory, double t) {
+  if (s.controller.cascade6->attitude_error == "angles")
+    return evaluate_typed6<VC, EulerAttitudeBackstepping<double>>(s, st, memory, t);
+  return evaluate_typed6<VC, SphereAttitudeBackstepping<double>>(s, st, memory, t);
+}
+
 template <class VC>
 RunResult run_attitude(const Scenario& s, bool record_series) {
   if (s.controller.cascade6->attitude_error == "angles")
@@ -168,6 +206,17 @@ std::vector<std::string> cascade6_columns(const Scenario& s) {
   if (s.model.aero && s.model.aero->enabled())
     for (const auto& a : aero_columns()) cols.push_back(a);
   return cols;
+}
+
+Cascade6Evaluation evaluate_cascade6(const Scenario& s, const RigidBodyState<double>& state,
+                                     const DynamicMemory6<double>& memory, double t) {
+  if (!is_cascade6_run(s) || !s.controller.cascade6 || !s.model.rigid_body)
+    throw std::invalid_argument("not a 6DOF cascade scenario (controller.type cascade on model.type symmetric-vtol)");
+  if (s.controller.virtual_control == "plain")
+    return evaluate_attitude<PlainVirtualControl6<double>>(s, state, memory, t);
+  if (s.controller.virtual_control == "saturated")
+    return evaluate_attitude<SaturatedVirtualControl6<double>>(s, state, memory, t);
+  return evaluate_attitude<DynamicVirtualControl6<double>>(s, state, memory, t);
 }
 
 RunResult run_cascade6(const Scenario& s, bool record_series) {

@@ -8,6 +8,7 @@
 
 #include "registry/registry.hpp"
 #include "vtolkit/control/cascade6_controller.hpp"
+#include "vtolkit/control/dynamic_virtual_control6.hpp"
 
 namespace vtolkit::app {
 
@@ -29,5 +30,15 @@ std::vector<std::string> cascade6_columns(const Scenario& s);
 /// acceleration commanded, the PVTOL's u2), psi = |psi|, final_theta/turns of the tilt; costs
 /// int mu, int (|Tz|/m - g), int u2 (vtol6_cascade_closed_loop.hpp).
 RunResult run_cascade6(const Scenario& s, bool record_series);
+
+/// One evaluation of a 6DOF cascade scenario's controller (the object run_cascade6 integrates), for
+/// the Python module: the inputs and diagnostics at CG state `state` (x, v, q, Omega), time t and
+/// memory (delta, delta' of the added dynamics; ignored, and reported empty, for the others).
+struct Cascade6Evaluation {
+  Cascade6Output<double, DynamicMemory6<double>> out;  ///< memory_rate: (delta', delta'') if dynamic
+  int memory_size = 0;                                   ///< 6 for the added dynamics, else 0
+};
+Cascade6Evaluation evaluate_cascade6(const Scenario& s, const RigidBodyState<double>& state,
+                                     const DynamicMemory6<double>& memory, double t);
 
 }  // namespace vtolkit::app
