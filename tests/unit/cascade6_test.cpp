@@ -306,7 +306,6 @@ TEST(Cascade6HardStarts, RecoverOrReport) {
       {"yaw-spin", state6(V3(0.5, -0.5, 0.5), V3::Zero(), 1.0, 0.5, 0.0, V3(1.0, 1.0, 5.0), c)}};
   for_each_cascade6([&]<class VC, class Att>(int vi, int ai) {
     for (const LawSpec& law : all_laws()) {
-      if (law.kind == LawKind::weighted && law.rho != 1.0) continue;  // keep the table readable
       const auto loop = make_loop6<VC, Att>(law, veh);
       for (const Start& st : starts) {
         auto x = loop.initial_state(st.s);
