@@ -137,7 +137,48 @@ const std::vector<std::string>& campaign_metric_names() {
   return names;
 }
 
+namespace {
+
+/// Whether an error on scenario/campaign key `key` is about the value a command-line override at
+/// `path` put there: the same key, a key below it or above it, the scenario key a `set.` override
+/// reaches, or the controller key a `controllers.LABEL.` override reaches.
+bool override_reaches(std::string path, std::string key) {
+  std::string k;  // list indices as the override spells them: sampling[0].reading -> sampling.0.reading
+  for (char ch : key) {
+    if (ch == '[') k += '.';
+    else if (ch != ']') k += ch;
+  }
+  key = k;
+  if (path.rfind("set.", 0) == 0) path = path.substr(4);
+  if (path.rfind("controllers.", 0) == 0) {
+    const auto dot = path.find('.', 12);
+    if (dot != std::string::npos) path = "controller." + path.substr(dot + 1);
+  }
+  auto below = [](const std::string& a, const std::string& b) { return a.size() > b.size() && a.rfind(b + ".", 0) == 0; };
+  return path == key || below(key, path) || below(path, key);
+}
+
+CampaignSpec load_campaign_impl(const std::string& path, const std::vector<Override>& overrides);
+
+}  // namespace
+
 CampaignSpec load_campaign_file(const std::string& path, const std::vector<Override>& overrides) {
+  try {
+    return load_campaign_impl(path, overrides);
+  } catch (const ConfigError& e) {
+    // A value that came from `--set` carries no position in the file (its node was parsed from the
+    // argument): name the command line instead of the file's 1:1.
+    if (e.file() == path && e.line() == 1 && e.column() == 1)
+      for (const auto& o : overrides)
+        if (o.origin_file.empty() && override_reaches(o.path, e.key()))
+          throw ConfigError("<command line --set>", 1, 1, e.key(), e.message());
+    throw;
+  }
+}
+
+namespace {
+
+CampaignSpec load_campaign_impl(const std::string& path, const std::vector<Override>& overrides) {
   std::string text;
   {
     std::ifstream in(path);
@@ -392,8 +433,6 @@ CampaignSpec load_campaign_file(const std::string& path, const std::vector<Overr
   }
   return c;
 }
-
-namespace {
 
 struct RunRow {
   std::string text;  ///< the CSV rows of one run (all controllers)

@@ -751,3 +751,18 @@ def test_sampler_for_the_other_model_exits_2_naming_file_line_column(tmp_path, t
     assert fragment in first, first
     assert not out.exists()
     assert r.stdout == ""
+
+
+@pytest.mark.parametrize("setting, key", [
+    ("runs=abc", "runs"),
+    ("set.simulation.duration=-1", "simulation.duration"),
+    ("controllers.conventional.thrust_law=nope", "controller.thrust_law"),
+    ("sampling.0.reading=xyz", "sampling[0].reading"),
+])
+def test_bad_set_values_name_the_command_line(setting, key, tmp_path):
+    """A bad --set value is reported at <command line --set>, not at a position of the file."""
+    out = tmp_path / "out"
+    r = mc(REPO / "scenarios" / "thesis" / "table3_1.yaml", out, "--set", setting)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith(f"<command line --set>:1:1: {key}: "), r.stderr
+    assert not out.exists()
