@@ -1,5 +1,7 @@
 #include "campaign/statistics.hpp"
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -12,6 +14,19 @@
 #include <string_view>
 
 namespace vtolkit::app {
+namespace {
+
+/// The two-sided 95% quantile of Student's t with n - 1 degrees of freedom (the mean's interval
+/// for n samples of unknown variance; 1.96 only as n -> infinity). Boost.Math, header-only.
+double t95(double n) {
+  const boost::math::students_t dist(n - 1);
+  // Accurate to the last digits (1 dof: tan(0.475 pi); 2 dof: 0.95/sqrt(0.04875), checked with
+  // mpmath); scipy 1.10's t.ppf, which the tests compare with, is within 2e-11 of it.
+  return boost::math::quantile(boost::math::complement(dist, 0.025));
+}
+
+}  // namespace
+
 namespace {
 
 /// Calls fn(fields) for every data row of a CSV (header returned separately).
@@ -366,7 +381,7 @@ SummaryResult summarize_runs(const SummaryRequest& rq) {
     for (std::size_t m = 0; m < nm; ++m) {
       const std::size_t g = c * nm + m;
       const Moments& mo = mom[g];
-      const double half = mo.n > 1 ? 1.959963984540054 * mo.sd() / std::sqrt(mo.n) : NAN;
+      const double half = mo.n > 1 ? t95(mo.n) * mo.sd() / std::sqrt(mo.n) : NAN;
       cj["metrics"][rq.metrics[m]] = {{"n", mo.n},
                                       {"mean", num(mo.n ? mo.mean : NAN)},
                                       {"mean_ci95", {num(mo.mean - half), num(mo.mean + half)}},
@@ -388,7 +403,7 @@ SummaryResult summarize_runs(const SummaryRequest& rq) {
     for (std::size_t c = 0; c < nc; ++c) {
       const std::size_t g = c * nm + m;
       const Moments& mo = mom[g];
-      const double half = mo.n > 1 ? 1.959963984540054 * mo.sd() / std::sqrt(mo.n) : NAN;
+      const double half = mo.n > 1 ? t95(mo.n) * mo.sd() / std::sqrt(mo.n) : NAN;
       std::snprintf(line, sizeof line, "%-14s %-24s %10s [%9s, %9s] %10s [%9s, %9s] %6.0f\n",
                     c == 0 ? rq.metrics[m].c_str() : "", rq.controllers[c].c_str(),
                     fmt(mo.mean).c_str(), fmt(mo.mean - half).c_str(), fmt(mo.mean + half).c_str(),
@@ -415,7 +430,7 @@ SummaryResult summarize_runs(const SummaryRequest& rq) {
         const double decided = p.b_wins + p.a_wins;
         const double pv = sign_test_p(p.b_wins, decided);
         const double half =
-            p.diff.n > 1 ? 1.959963984540054 * p.diff.sd() / std::sqrt(p.diff.n) : NAN;
+            p.diff.n > 1 ? t95(p.diff.n) * p.diff.sd() / std::sqrt(p.diff.n) : NAN;
         one["metrics"][rq.metrics[m]] = {
             {"n", p.n},
             {"excluded", p.excluded},

@@ -44,7 +44,6 @@ from scipy import stats
 
 from cli_support import REPO, run_cli, vtolkit_bin
 
-Z95 = stats.norm.ppf(0.975)
 
 # An inline scenario template: the thesis's gains (all poles at -1), g = 1.
 SCENARIO = """scenario:
@@ -392,8 +391,10 @@ def check_controller_statistics(rows, label, metric, got):
     assert got["sd"] == approx(sd), (label, metric)
     assert got["min"] == vals.min() and got["max"] == vals.max()
     if n > 1:
-        h = Z95 * sd / math.sqrt(n)
-        assert got["mean_ci95"] == [approx(mean - h), approx(mean + h)], (label, metric)
+        h = stats.t.ppf(0.975, n - 1) * sd / math.sqrt(n)  # Student t, n - 1 degrees of freedom
+        lo, hi = got["mean_ci95"]
+        assert (hi - lo) / 2 == pytest.approx(h, rel=1e-9, abs=1e-12), (label, metric)
+        assert (hi + lo) / 2 == approx(mean), (label, metric)
     assert got["median"] == approx(np.median(vals)), (label, metric)
     if n >= 20:
         # the interval's ends are order statistics, at the exact binomial ranks or at most one
@@ -431,9 +432,10 @@ def check_pair_statistics(rows, a, b, metric, runs, got):
     scale = 1e-12 * max(1.0, float(np.abs(d).max()))
     assert got["mean_difference"] == pytest.approx(d.mean(), rel=1e-9, abs=scale)
     if n > 1:
-        h = Z95 * d.std(ddof=1) / math.sqrt(n)
-        assert got["mean_difference_ci95"] == [pytest.approx(d.mean() - h, rel=1e-9, abs=scale),
-                                               pytest.approx(d.mean() + h, rel=1e-9, abs=scale)]
+        h = stats.t.ppf(0.975, n - 1) * d.std(ddof=1) / math.sqrt(n)  # scipy's ppf: +-2e-11 relative
+        lo, hi = got["mean_difference_ci95"]
+        assert (hi - lo) / 2 == pytest.approx(h, rel=1e-9, abs=scale), (a, b, metric)
+        assert (hi + lo) / 2 == pytest.approx(d.mean(), rel=1e-9, abs=scale + 1e-9 * h), (a, b, metric)
 
 
 # The vertical-linearisation law (weighted, weight_ratio 0, (3.70)) is singular at theta = +-pi/2:

@@ -382,9 +382,9 @@ TEST(CampaignStatistics, HandMadeRunsFile) {
   EXPECT_NEAR(am["sd"].get<double>(), std::sqrt(4.75 / 3), 1e-14);
   EXPECT_DOUBLE_EQ(am["median"].get<double>(), 2.0);
   EXPECT_DOUBLE_EQ(am["max"].get<double>(), 4.0);  // not the failed run's 5
-  const double half = 1.959963984540054 * std::sqrt(4.75 / 3) / 2;
-  EXPECT_NEAR(am["mean_ci95"][0].get<double>(), 2.25 - half, 1e-12);
-  EXPECT_NEAR(am["mean_ci95"][1].get<double>(), 2.25 + half, 1e-12);
+  const double half = 3.182446305284263 * std::sqrt(4.75 / 3) / 2;  // t(0.975, 3 dof), scipy.stats.t.ppf
+  EXPECT_NEAR(am["mean_ci95"][0].get<double>(), 2.25 - half, 1e-10);  // scipy's ppf: +-2e-11 relative
+  EXPECT_NEAR(am["mean_ci95"][1].get<double>(), 2.25 + half, 1e-10);
   // median CI of 4 values: the ranks reach the extremes
   EXPECT_DOUBLE_EQ(am["median_ci95"][0].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(am["median_ci95"][1].get<double>(), 4.0);
@@ -407,9 +407,12 @@ TEST(CampaignStatistics, HandMadeRunsFile) {
   EXPECT_NEAR(pm["b_win_percent_ci95"][1].get<double>(), 79.23403991979523, 1e-10);
   EXPECT_DOUBLE_EQ(pm["sign_test_p"].get<double>(), 1.0);
   EXPECT_NEAR(pm["mean_difference"].get<double>(), 1.0 / 3, 1e-14);
-  const double dhalf = 1.959963984540054 * std::sqrt(7.0 / 3) / std::sqrt(3.0);
-  EXPECT_NEAR(pm["mean_difference_ci95"][0].get<double>(), 1.0 / 3 - dhalf, 1e-12);
-  EXPECT_NEAR(pm["mean_difference_ci95"][1].get<double>(), 1.0 / 3 + dhalf, 1e-12);
+  const double dhalf = 4.302652729911275 * std::sqrt(7.0 / 3) / std::sqrt(3.0);  // t(0.975, 2 dof)
+  EXPECT_NEAR(pm["mean_difference_ci95"][0].get<double>(), 1.0 / 3 - dhalf, 1e-9);
+  EXPECT_NEAR(pm["mean_difference_ci95"][1].get<double>(), 1.0 / 3 + dhalf, 1e-9);
+  // 2 degrees of freedom in closed form: t = (2p - 1)/sqrt(2p(1 - p)) at p = 0.975
+  const double half2 = (pm["mean_difference_ci95"][1].get<double>() - pm["mean_difference_ci95"][0].get<double>()) / 2;
+  EXPECT_NEAR(half2 / (std::sqrt(7.0 / 3) / std::sqrt(3.0)), 0.95 / std::sqrt(2 * 0.975 * 0.025), 1e-13);
 }
 
 TEST(CampaignStatistics, MedianAndItsIntervalAmongManyTiedValues) {
