@@ -894,7 +894,7 @@ double switching_rate(const V2& value, const V2& rate, const V2& accel) {
 //  * Finding (reported, not asserted): where the free motion already approaches the surface
 //    faster than k_s |s| (s q < 0 with |q| > k_s |s| |a_d_bar'| + K f e.v_hat), clamp(c*) =
 //    -sign(s): the thesis profile then differs from the raw sign although the clamp is active.
-//    The header comment's "equals sign(s) outside it" holds only for the other out-of-band cases.
+//    (The header of dynamic_virtual_control.hpp states this.)
 // Only |a_d_bar'| >= v_eps is used here: below v_eps the part scales h2 by |a_d_bar'|/v_eps
 // without compensating the sliding value, so s' = -k_s s does not hold there (measured and
 // printed: relative deviation up to 0.87 at |a_d_bar'| in [1e-3, 1e-2]; the documented scaled

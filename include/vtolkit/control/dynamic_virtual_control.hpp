@@ -28,7 +28,14 @@
 //    DeflectionProfile::thesis therefore replaces sign() on the receding side by its Filippov
 //    value: with q = d/dt s computed without h2, the equivalent value s_eq = q / (K f e.v_hat)
 //    keeps s' = 0, and  sign -> clamp(s_eq + k_s s |v| / (K f e.v_hat), -1, 1)  makes
-//    s' = -k_s s inside the band where the clamp is inactive and equals sign(s) outside it.
+//    s' = -k_s s inside the band where the clamp is inactive; outside the band it saturates at
+//    +-1, the sign of s_eq + k_s s |v| / (K f e.v_hat), which is NOT always sign(s) of (4.45):
+//    where the free motion already approaches the surface faster than k_s |s|, the clamp takes
+//    -sign(s) and brakes the approach (VirtualControlForce.FilippovValueOnTheRecedingSide
+//    reports these cases; the previous session counted 1349 of 6238 random out-of-band ones).
+//    Either value keeps h2 normal to a_d_bar' with |h2| <= K f, so Prop. 4.3.1 is unaffected.
+//    Below |v| = v_eps the deflection is scaled by |v|/v_eps (next item) while the sliding value
+//    is not rescaled, so s' = -k_s s holds only approximately there (measured in chapter4_test).
 //    The motion then slides along the surface (as the Filippov solution of (4.45) does) instead
 //    of chattering.
 //  - a_d_bar' -> 0 inside the region: the direction v of (4.45) turns arbitrarily fast, h2 flips
