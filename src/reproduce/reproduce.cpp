@@ -95,8 +95,8 @@ const std::vector<ReproductionInfo>& campaign_infos() {
       {"chapter5",
        "Chapter 5 / spec section 2.6: does the modified non-negative thrust law beat the "
        "conventional one in 6DOF? 10^3 states from the 6DOF analogue of (3.64), "
-       "{conventional, modified-nonnegative} x {sphere, angles}, both readings",
-       "scenarios/chapter5/table5_1.yaml"},
+       "{conventional, modified-nonnegative} x {sphere, angles}, both readings; hard starts",
+       "scenarios/chapter5/table5_1.yaml, scenarios/chapter5/hard_starts.yaml"},
   };
   return c;
 }
@@ -392,8 +392,35 @@ ReproduceResult reproduce_chapter5(const ReproduceOptions& o) {
     }
     t << "\n\n";
   }
-  t << "g = 1, m = 1, all poles at -1, 40 s, dopri5 rtol = atol = 1e-9 (docs/chapter5.md, Results); "
-       "files under " << o.output_dir << "\n";
+  t << "g = 1, m = 1, all poles at -1, 40 s, dopri5 rtol = atol = 1e-9 (docs/chapter5.md, Results)\n\n";
+  {  // hard starts
+    const std::string hs = (fs::path(o.source_dir) / "scenarios" / "chapter5" / "hard_starts.yaml").string();
+    const CampaignSpec spec = load_campaign_file(hs);
+    CampaignOptions co;
+    co.output_dir = (fs::path(o.output_dir) / "hard_starts").string();
+    co.threads = o.threads;
+    run_campaign(spec, co);
+    res.files.push_back(co.output_dir + "/runs.csv");
+    res.files.push_back(co.output_dir + "/summary.json");
+    const nlohmann::json j = read_json(co.output_dir + "/summary.json");
+    t << "Hard starts (nearly inverted, exactly inverted, offset (12, -9, 4) m, rates (8, -6, 0) rad/s, "
+         "yaw spin 5 rad/s; SI vehicle, 40 s):\n";
+    std::snprintf(line, sizeof line, "%-40s %-26s %10s %10s %10s\n", "controller", "status", "settled",
+                  "settle med", "settle max");
+    t << line;
+    for (const auto& v : spec.controllers) {
+      const auto& c = j["statistics"]["controllers"][v.label];
+      std::string status;
+      for (auto it = c["status"].begin(); it != c["status"].end(); ++it)
+        status += (status.empty() ? "" : ", ") + it.key() + " " + fmt(it.value().get<double>());
+      const auto& st = c["metrics"]["settle_time"];
+      std::snprintf(line, sizeof line, "%-40s %-26s %7s/%-2llu %10s %10s\n", v.label.c_str(), status.c_str(),
+                    fmt(jnum(st["n"])).c_str(), static_cast<unsigned long long>(spec.runs),
+                    fmt(jnum(st["median"])).c_str(), fmt(jnum(st["max"])).c_str());
+      t << line;
+    }
+  }
+  t << "files under " << o.output_dir << "\n";
   res.report = t.str();
   return res;
 }

@@ -117,3 +117,20 @@ def test_six_dof_monte_carlo_keeps_its_conclusion(tmp_path):
     assert win > 80
     win_u1 = m["cost_u1"]["b_win_percent"] if modified_is_b else 100 - m["cost_u1"]["b_win_percent"]
     assert win_u1 > 80
+
+
+def test_hard_starts_campaign(tmp_path):
+    """scenarios/chapter5/hard_starts.yaml (also run by `vtolkit reproduce chapter5`): every
+    sphere-error controller completes all five hard starts; the angles error reports the Euler
+    singularity (never a non-finite value) for the conventional law from high rates."""
+    r = run_cli("mc", CH5 / "hard_starts.yaml", "--output-dir", tmp_path, timeout=300)
+    assert r.returncode == 0, r.stderr
+    ctrl = read_json(tmp_path / "summary.json")["statistics"]["controllers"]
+    assert len(ctrl) == 18
+    for label, c in ctrl.items():
+        assert set(c["status"]) <= {"ok", "singular"}, (label, c["status"])
+        if "-sphere-" in label:
+            assert c["status"] == {"ok": 5}, label
+            if not label.startswith("saturated-sphere-conventional"):
+                assert c["metrics"]["settle_time"]["n"] == 5, label
+    assert ctrl["plain-angles-conventional"]["status"].get("singular", 0) == 1
