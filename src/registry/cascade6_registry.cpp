@@ -98,19 +98,9 @@ RunResult run_typed6(const Scenario& s, bool record_series) {
     const double tilt = tilt_of(rot);
     acc.sample(t, out.diag.mu_norm, out.input.thrust / m, u2_of(out), out.diag.psi_norm, tilt);
     if (!record_series) return;
-    const ControlPoint6<double> p = to_control_point(st, c, rot);
-    const EulerAngles<double> e = euler_from_rotation(rot);
-    const Quaternion<double> q = normalised(st.attitude);
     const auto& d = out.diag;
-    const double row[] = {t,
-                          st.position.x(), st.position.y(), st.position.z(),
-                          st.velocity.x(), st.velocity.y(), st.velocity.z(),
-                          p.lambda.x(), p.lambda.y(), p.lambda.z(),
-                          p.sigma.x(), p.sigma.y(), p.sigma.z(),
-                          q.w, q.x, q.y, q.z,
-                          e.roll, e.pitch, e.yaw,
-                          st.body_rate.x(), st.body_rate.y(), st.body_rate.z(),
-                          out.input.thrust, out.Tx, out.Ty, out.input.torque.z(),
+    append_rigid_body_row(data, t, st, rot, c);
+    const double row[] = {out.input.thrust, out.Tx, out.Ty, out.input.torque.z(),
                           d.T_bar, d.k1, d.r3d.x(), d.r3d.y(), d.r3d.z(),
                           d.a_d.x(), d.a_d.y(), d.a_d.z(), d.psi_norm,
                           d.attitude.error_angle, d.attitude.zeta1, d.attitude.zeta2, d.attitude.lyapunov,

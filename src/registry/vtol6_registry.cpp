@@ -47,19 +47,9 @@ RunResult run_vtol6(const Scenario& s, bool record_series) {
     const double err = loop.error_norm(st), tau = out.input.torque.norm(), tilt = tilt_of(rot);
     acc.sample(t, err, out.input.thrust, tau, 0.0, tilt);
     if (!record_series) return;
-    const ControlPoint6<double> p = to_control_point(st, c, rot);
-    const EulerAngles<double> e = euler_from_rotation(rot);
-    const Quaternion<double> q = normalised(st.attitude);
     const Vec3<double> fc = loop.plant.params.coupling * out.input.torque;  // E tau: (Tx, Ty, 0)
-    const double row[] = {t,
-                          st.position.x(), st.position.y(), st.position.z(),
-                          st.velocity.x(), st.velocity.y(), st.velocity.z(),
-                          p.lambda.x(), p.lambda.y(), p.lambda.z(),
-                          p.sigma.x(), p.sigma.y(), p.sigma.z(),
-                          q.w, q.x, q.y, q.z,
-                          e.roll, e.pitch, e.yaw,
-                          st.body_rate.x(), st.body_rate.y(), st.body_rate.z(),
-                          out.input.thrust, out.input.torque.x(), out.input.torque.y(), out.input.torque.z(),
+    append_rigid_body_row(data, t, st, rot, c);
+    const double row[] = {out.input.thrust, out.input.torque.x(), out.input.torque.y(), out.input.torque.z(),
                           fc.x(), fc.y(),
                           control_point_thrust(out.input.thrust, st.body_rate, m, c),
                           tilt, err};
@@ -109,6 +99,22 @@ RunResult run_pvtol(const Scenario& s, bool record_series) {
 }
 
 }  // namespace
+
+void append_rigid_body_row(std::vector<double>& data, double t, const RigidBodyState<double>& st,
+                           const Mat3<double>& rot, double c) {
+  const ControlPoint6<double> p = to_control_point(st, c, rot);
+  const EulerAngles<double> e = euler_from_rotation(rot);
+  const Quaternion<double> q = normalised(st.attitude);
+  const double row[] = {t,
+                        st.position.x(), st.position.y(), st.position.z(),
+                        st.velocity.x(), st.velocity.y(), st.velocity.z(),
+                        p.lambda.x(), p.lambda.y(), p.lambda.z(),
+                        p.sigma.x(), p.sigma.y(), p.sigma.z(),
+                        q.w, q.x, q.y, q.z,
+                        e.roll, e.pitch, e.yaw,
+                        st.body_rate.x(), st.body_rate.y(), st.body_rate.z()};
+  data.insert(data.end(), std::begin(row), std::end(row));
+}
 
 Vtol6Params<double> make_vtol6_params(const ModelConfig& m) {
   const RigidBodyModelConfig& rb = rigid_body_of(m);

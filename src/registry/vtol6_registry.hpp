@@ -33,6 +33,12 @@ PvtolFeedbackLinearisation<double> make_pvtol_feedback_linearisation(const Scena
 /// tilt (angle of the thrust axis from Ez); error_norm |[x - x_r; v]|.
 std::vector<std::string> vtol6_columns();
 
+/// The rigid-body state part shared by every 6DOF CSV row, in vtol6_columns() order up to omega_z:
+/// t; x, y, z, vx, vy, vz; lambda_*, sigma_* (offset c); qw..qz (normalised); roll, pitch, yaw;
+/// omega_x, omega_y, omega_z (23 values, appended to `data`).
+void append_rigid_body_row(std::vector<double>& data, double t, const RigidBodyState<double>& s,
+                           const Mat3<double>& rot, double c);
+
 /// CSV columns of a PVTOL feedback-linearisation run.
 std::vector<std::string> pvtol_feedback_columns();
 
