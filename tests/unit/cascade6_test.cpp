@@ -108,6 +108,76 @@ TEST(Cascade6Attitude, AnglesReportTheirSingularitiesTheSphereDoesNot) {
   EXPECT_FALSE(angles.compute(R, w, side).singular);
 }
 
+// The sphere error alone (a fixed desired direction, the attitude kinematics and w' as commanded,
+// RK4 at 2 ms): from 300 random large-angle starts inside the guaranteed set V(0) < d1 pi^2/2
+// (tilt errors 1-3.1 rad, rates up to 1.5 rad/s, any yaw rate) and from the exactly inverted
+// rest state, the direction error converges exponentially: V never increases and theta_e(t) stays
+// below 2.5 A (1 + t) e^{-t} (the double pole of s^2 + 2 s + 1; A fitted per run on [0, 2] s),
+// and after 15 s it is below 1e-4 rad.
+TEST(Cascade6Attitude, SphereErrorConvergesExponentiallyFromLargeAngles) {
+  const SphereAttitudeBackstepping<double> law;  // d1 = 1, d2 = 2
+  DesiredThrustDirection<double> goal;           // r3d = Ez, at rest
+  std::mt19937 rng(56);
+  std::uniform_real_distribution<double> u(-1, 1), ang(1.0, 3.1);
+  double worst_final = 0, worst_ratio = 0;
+  int runs = 0, beyond_2_5 = 0;
+  for (int trial = 0; trial < 301; ++trial) {
+    Quaternion<double> q;
+    Vec3<double> w;
+    if (trial == 300) {  // exactly inverted at rest: the antipode rule must turn it
+      q = Quaternion<double>{0, 1, 0, 0};
+      w = V3::Zero();
+    } else {
+      const double tilt = ang(rng), az = kPiD * u(rng), yaw = kPiD * u(rng);
+      const Quaternion<double> qt{std::cos(tilt / 2), -std::sin(az) * std::sin(tilt / 2), std::cos(az) * std::sin(tilt / 2), 0};
+      const Quaternion<double> qz{std::cos(yaw / 2), 0, 0, std::sin(yaw / 2)};
+      q = qt * qz;
+      w = V3(1.5 * u(rng), 1.5 * u(rng), 3 * u(rng));
+    }
+    AttitudeCommand6<double> c0 = law.compute(rotation_matrix(q), w, goal);
+    if (trial < 300 && !(c0.lyapunov < 0.95 * kPiD * kPiD / 2)) continue;
+    ++runs;
+    const double dt = 2e-3, theta0 = c0.error_angle;
+    double V_prev = c0.lyapunov, A = 0;
+    auto rhs = [&](const Quaternion<double>& qq, const Vec3<double>& ww, Quaternion<double>& dq, Vec3<double>& dw) {
+      const AttitudeCommand6<double> c = law.compute(rotation_matrix(qq), ww, goal);
+      dq = quaternion_derivative(qq, ww, 1.0);
+      dw = V3(c.wx_dot, c.wy_dot, 0.0);  // wz conserved (no yaw torque): the gyroscopic terms are the law's
+    };
+    auto axpy = [](const Quaternion<double>& a, double h, const Quaternion<double>& b) {
+      return Quaternion<double>{a.w + h * b.w, a.x + h * b.x, a.y + h * b.y, a.z + h * b.z};
+    };
+    for (int k = 1; k <= 7500; ++k) {
+      Quaternion<double> k1q, k2q, k3q, k4q;
+      Vec3<double> k1w, k2w, k3w, k4w;
+      rhs(q, w, k1q, k1w);
+      rhs(axpy(q, dt / 2, k1q), w + dt / 2 * k1w, k2q, k2w);
+      rhs(axpy(q, dt / 2, k2q), w + dt / 2 * k2w, k3q, k3w);
+      rhs(axpy(q, dt, k3q), w + dt * k3w, k4q, k4w);
+      q = Quaternion<double>{q.w + dt / 6 * (k1q.w + 2 * k2q.w + 2 * k3q.w + k4q.w),
+                             q.x + dt / 6 * (k1q.x + 2 * k2q.x + 2 * k3q.x + k4q.x),
+                             q.y + dt / 6 * (k1q.y + 2 * k2q.y + 2 * k3q.y + k4q.y),
+                             q.z + dt / 6 * (k1q.z + 2 * k2q.z + 2 * k3q.z + k4q.z)};
+      w += dt / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
+      const AttitudeCommand6<double> c = law.compute(rotation_matrix(q), w, goal);
+      const double t = k * dt;
+      ASSERT_LE(c.lyapunov, V_prev + 1e-9 * (1 + V_prev)) << "trial " << trial << " t " << t;
+      V_prev = c.lyapunov;
+      const double env = (1 + t) * std::exp(-t);
+      if (t <= 2.0) A = std::max(A, c.error_angle / env);
+      else worst_ratio = std::max(worst_ratio, c.error_angle / (A * env));
+      if (k == 7500) worst_final = std::max(worst_final, c.error_angle);
+    }
+    if (theta0 > 2.5) ++beyond_2_5;
+  }
+  std::printf("  %d runs (%d from beyond 2.5 rad): worst theta_e(15 s) %.3g rad, worst theta_e / (A (1+t) e^-t) after 2 s %.3g\n",
+              runs, beyond_2_5, worst_final, worst_ratio);
+  EXPECT_GT(runs, 150);
+  EXPECT_GT(beyond_2_5, 30);  // beyond 143 degrees of error
+  EXPECT_LT(worst_final, 1e-4);
+  EXPECT_LT(worst_ratio, 2.5);  // within a constant of the linear envelope (measured 1.73)
+}
+
 // ---- closed-loop structure ---------------------------------------------------------------------
 
 struct Trace {
