@@ -341,6 +341,23 @@ TEST(AeroInversion, ImplicitFunctionRatesAnnihilateTheResidualToSecondOrderUnder
       EXPECT_NEAR(jet_d1(res), 0.0, 1e-11 * scale) << "sample " << i;
       EXPECT_NEAR(jet_d2(res), 0.0, 1e-10 * scale) << "sample " << i;
     }
+    // (6.15): in the plane basis the tangential block is diagonal with t.B t = -g', b.B b = k + (c/m) v.r3
+    {
+      const Vec3<double> f = p.F0.normalized();
+      const Vec3<double> nh = (p.v0 - f * p.v0.dot(f)).normalized();
+      const Vec3<double> t = nh * std::cos(r.angle) - f * std::sin(r.angle);
+      const Vec3<double> b = cross(r.direction.r3d, t);
+      const auto jet = aero::normal_drag_jet(m.drag, m.coefficient, p.v0, r.direction.r3d, aero::JetOrder::first);
+      const Mat3<double> B = Mat3<double>::Identity() * r.direction.k1 + jet.d_r3 / m.mass;
+      const double c = drag_gain(m.drag, m.coefficient, p.v0, r.direction.r3d) / m.mass;
+      const double h = 1e-6;
+      const double dg = (g_of(m, p.F0, p.v0, r.angle + h) - g_of(m, p.F0, p.v0, r.angle - h)) / (2 * h);
+      const double sB = 1 + B.norm();
+      EXPECT_NEAR(t.dot(B * b), 0.0, 1e-12 * sB);
+      EXPECT_NEAR(b.dot(B * t), 0.0, 1e-12 * sB);
+      EXPECT_NEAR(b.dot(B * b), r.direction.k1 + c * p.v0.dot(r.direction.r3d), 1e-12 * sB);
+      EXPECT_NEAR(t.dot(B * t), -dg, 1e-6 * sB);
+    }
     // and r3 stays on the sphere to second order
     EXPECT_NEAR(r.direction.r3d.dot(r.direction.r3d_dot), 0.0, 1e-13 * scale);
     EXPECT_NEAR(r.direction.r3d.dot(r.direction.r3d_ddot) + r.direction.r3d_dot.squaredNorm(), 0.0, 1e-12 * scale);
