@@ -11,7 +11,10 @@
 //     second order along (k, r3)(t) built from them;
 //   * with the model off, both inverses are invert_thrust_direction bit for bit; with zero density the
 //     approximate inverse is too, and the numerical inverse agrees to rounding;
-//   * float and double agree.
+//   * float and double agree;
+//   * closed loop (AeroCascade6Controller): with the model off it is Cascade6Controller bit for bit;
+//     in the cylinder-wind case (8 m/s wind, first-order drag in the plant) the drag-free cascade
+//     settles metres downwind, the aero cascade with the numerical inverse at the set-point.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,7 +29,16 @@
 #include "vtolkit/aero/cylinder_vehicle.hpp"
 #include "vtolkit/aero/first_order_model.hpp"
 #include "vtolkit/aero/normal_drag.hpp"
+#include "vtolkit/aero/aero_vtol6.hpp"
+#include "vtolkit/control/aero_cascade6_controller.hpp"
 #include "vtolkit/control/aero_thrust_inversion.hpp"
+#include "vtolkit/control/attitude_backstepping6.hpp"
+#include "vtolkit/control/cascade6_controller.hpp"
+#include "vtolkit/control/thrust_law.hpp"
+#include "vtolkit/control/virtual_control6.hpp"
+#include "vtolkit/models/symmetric_vtol.hpp"
+#include "vtolkit/sim/simulate.hpp"
+#include "vtolkit/sim/vtol6_cascade_closed_loop.hpp"
 
 namespace {
 
@@ -515,6 +527,142 @@ TEST(AeroInversion, FloatAgreesWithDouble) {
   EXPECT_GT(compared, 8000);
   std::printf("[ float ] %d demands: max |r3d_f - r3d_d| %.1e, max rel k %.1e, max rel r3d' %.1e\n", compared,
               worst_angle, worst_k, worst_rate);
+}
+
+// ---- closed loop: the cylinder-wind case of scenarios/chapter5/cylinder_wind.yaml ----------------
+using WindPlant = aero::AeroVtol6<double, aero::FirstOrderAeroModel<double>>;
+using WindLaw = NonNegativeThrustLaw<double, ModifiedThrustLaw<double>>;
+using WindVC = PlainVirtualControl6<double>;
+using WindAtt = SphereAttitudeBackstepping<double>;
+using DragFreeCascade = Cascade6Controller<double, WindVC, WindLaw, WindAtt>;
+using AeroCascade = AeroCascade6Controller<double, WindVC, WindLaw, WindAtt, aero::FirstOrderAeroModel<double>>;
+
+SymmetricVtolParams<double> wind_vehicle() {
+  SymmetricVtolParams<double> p;  // the scenario's: m 2, Ixx 0.05, Izz 0.03, l 0.2
+  p.mass = 2.0;
+  p.gravity = kG;
+  p.Ixx = 0.05;
+  p.Izz = 0.03;
+  p.eccentricity = 0.2;
+  return p;
+}
+
+WindPlant wind_plant(const Vec3<double>& wind) {
+  WindPlant p;
+  p.params = general_params(wind_vehicle());
+  p.aero_enabled = true;
+  p.drag = aero::cylinder_drag_params<double>();
+  p.coefficient = aero::cylinder_first_order_model<double>();
+  p.wind = wind;
+  return p;
+}
+
+template <class K>
+void configure_cascade(K& k) {
+  k.vehicle = wind_vehicle();
+  k.virtual_control.gains = TranslationalGains6<double>{1, 2, 1, 2};
+  k.attitude.d1 = 4;
+  k.attitude.d2 = 4;
+}
+
+AeroCascade aero_cascade(const WindPlant& plant, AeroInversionMethod method, bool enabled = true) {
+  AeroCascade k;
+  configure_cascade(k);
+  k.aero.enabled = enabled;
+  k.aero.mass = plant.params.mass;
+  k.aero.drag = plant.drag;
+  k.aero.coefficient = plant.coefficient;
+  k.wind = plant.wind;
+  k.method = method;
+  return k;
+}
+
+TEST(AeroCascade6, WithTheModelOffItIsTheDragFreeCascadeBitForBit) {
+  const WindPlant plant = wind_plant(Vec3<double>(8, 0, 0));
+  DragFreeCascade k0;
+  configure_cascade(k0);
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (auto method : {AeroInversionMethod::approximate, AeroInversionMethod::numerical}) {
+    const AeroCascade k1 = aero_cascade(plant, method, false);
+    for (int i = 0; i < 500; ++i) {
+      RigidBodyState<double> s;
+      s.position = Vec3<double>(n(rng), n(rng), n(rng)) * 3.0;
+      s.velocity = Vec3<double>(n(rng), n(rng), n(rng)) * 3.0;
+      const Vec3<double> q = random_unit(rng) * std::sin(0.5 * std::abs(n(rng)));
+      s.attitude = Quaternion<double>{std::sqrt(1 - q.squaredNorm()), q.x(), q.y(), q.z()};
+      s.body_rate = Vec3<double>(n(rng), n(rng), n(rng));
+      const auto a = k0.compute(s, {}, 0.0);
+      const auto b = k1.compute(s, {}, 0.0);
+      ASSERT_EQ(a.input.thrust, b.input.thrust);
+      for (int j = 0; j < 3; ++j) ASSERT_EQ(a.input.torque[j], b.input.torque[j]);
+    }
+  }
+}
+
+struct WindRun {
+  RunStatus status{RunStatus::ok};
+  double offset = 0, speed = 0, attitude_error = 0, psi = 0, max_psi_late = 0;
+  int inversion_failures = 0, samples = 0;
+  double max_iterations = 0;
+};
+
+template <class K>
+WindRun fly_in_wind(const WindPlant& plant, const K& controller) {
+  Vtol6CascadeClosedLoop<K, WindPlant> loop;
+  loop.plant = plant;
+  loop.controller = controller;
+  RigidBodyState<double> s0;
+  s0.position = Vec3<double>(0, 0, -controller.offset());  // the control point at the set-point, upright at rest
+  auto x = loop.initial_state(s0);
+  SimulationOptions o;
+  o.duration = 30.0;
+  o.sample_period = 0.05;
+  WindRun r;
+  auto on_sample = [&](double t, const auto&, const typename K::Output& out) {
+    ++r.samples;
+    if constexpr (requires { out.inversion_status; }) {
+      if (out.inversion_status != AeroInversionStatus::converged) ++r.inversion_failures;
+      r.max_iterations = std::max(r.max_iterations, double(out.inversion_iterations));
+    }
+    if (t >= 20.0) r.max_psi_late = std::max(r.max_psi_late, out.diag.psi_norm);
+  };
+  r.status = simulate(loop, x, o, on_sample, [](double, const auto&, const auto&) {}).status;
+  const RigidBodyState<double> s = decltype(loop)::plant_state(x);
+  const auto e = loop.controller.tracking_error(s, rotation_matrix(s.attitude), loop.controller.reference.jet(30.0));
+  r.offset = e.e.norm();
+  r.speed = e.e_dot.norm();
+  const auto out = loop.control(x);
+  r.attitude_error = out.diag.attitude.error_angle;
+  r.psi = out.diag.psi_norm;
+  return r;
+}
+
+TEST(AeroCascade6, CylinderWindTracksWithNoStandingOffset) {
+  const WindPlant plant = wind_plant(Vec3<double>(8, 0, 0));
+  DragFreeCascade k0;
+  configure_cascade(k0);
+  const WindRun free = fly_in_wind(plant, k0);
+  const WindRun exact = fly_in_wind(plant, aero_cascade(plant, AeroInversionMethod::numerical));
+  const WindRun approx = fly_in_wind(plant, aero_cascade(plant, AeroInversionMethod::approximate));
+  for (const auto* r : {&free, &exact, &approx}) ASSERT_EQ(r->status, RunStatus::ok);
+  std::printf("[ wind ] at 30 s: drag-free offset %.3f m, attitude error %.3f rad; numerical: offset %.2e m, speed %.2e m/s, "
+              "attitude error %.2e rad, |psi| %.2e (max after 20 s %.2e), %d/%d samples not converged, max %g "
+              "iterations; approximate (2 passes): offset %.3e m, attitude error %.2e rad, |psi| %.2e\n",
+              free.offset, free.attitude_error, exact.offset, exact.speed, exact.attitude_error, exact.psi,
+              exact.max_psi_late, exact.inversion_failures, exact.samples, exact.max_iterations, approx.offset,
+              approx.attitude_error, approx.psi);
+  // the baseline: the documented standing offset of the drag-free cascade (7.7 m, 0.52 rad)
+  EXPECT_GT(free.offset, 5.0);
+  EXPECT_GT(free.attitude_error, 0.3);
+  // the aero cascade with the exact (numerical) inverse: at the set-point, attitude on its demand, psi = 0
+  EXPECT_LT(exact.offset, 1e-3);
+  EXPECT_LT(exact.speed, 1e-3);
+  EXPECT_LT(exact.attitude_error, 1e-3);
+  EXPECT_LT(exact.psi, 1e-3);
+  EXPECT_EQ(exact.inversion_failures, 0);
+  // the approximate inverse leaves the offset its angle error implies (measured, bounded loosely here)
+  EXPECT_LT(approx.offset, 0.05 * free.offset);
 }
 
 }  // namespace
