@@ -602,34 +602,43 @@ TEST(AeroCascade6, WithTheModelOffItIsTheDragFreeCascadeBitForBit) {
 
 struct WindRun {
   RunStatus status{RunStatus::ok};
-  double offset = 0, speed = 0, attitude_error = 0, psi = 0, max_psi_late = 0;
+  double offset = 0, speed = 0, attitude_error = 0, psi = 0, max_psi_late = 0, max_error_late = 0,
+         max_attitude_error_late = 0;
   int inversion_failures = 0, samples = 0;
   double max_iterations = 0;
 };
 
 template <class K>
-WindRun fly_in_wind(const WindPlant& plant, const K& controller) {
+WindRun fly_in_wind(const WindPlant& plant, const K& controller, const ReferenceTrajectory<double>& ref = {},
+                    double duration = 30.0, double late = 20.0) {
   Vtol6CascadeClosedLoop<K, WindPlant> loop;
   loop.plant = plant;
   loop.controller = controller;
+  loop.controller.reference = ref;
   RigidBodyState<double> s0;
   s0.position = Vec3<double>(0, 0, -controller.offset());  // the control point at the set-point, upright at rest
   auto x = loop.initial_state(s0);
   SimulationOptions o;
-  o.duration = 30.0;
+  o.duration = duration;
   o.sample_period = 0.05;
   WindRun r;
-  auto on_sample = [&](double t, const auto&, const typename K::Output& out) {
+  auto on_sample = [&](double t, const auto& xs, const typename K::Output& out) {
+    if (t >= late) {
+      const RigidBodyState<double> st = decltype(loop)::plant_state(xs);
+      const auto err = loop.controller.tracking_error(st, rotation_matrix(st.attitude), loop.controller.reference.jet(t));
+      r.max_error_late = std::max(r.max_error_late, err.e.norm());
+      r.max_attitude_error_late = std::max(r.max_attitude_error_late, out.diag.attitude.error_angle);
+    }
     ++r.samples;
     if constexpr (requires { out.inversion_status; }) {
       if (out.inversion_status != AeroInversionStatus::converged) ++r.inversion_failures;
       r.max_iterations = std::max(r.max_iterations, double(out.inversion_iterations));
     }
-    if (t >= 20.0) r.max_psi_late = std::max(r.max_psi_late, out.diag.psi_norm);
+    if (t >= late) r.max_psi_late = std::max(r.max_psi_late, out.diag.psi_norm);
   };
   r.status = simulate(loop, x, o, on_sample, [](double, const auto&, const auto&) {}).status;
   const RigidBodyState<double> s = decltype(loop)::plant_state(x);
-  const auto e = loop.controller.tracking_error(s, rotation_matrix(s.attitude), loop.controller.reference.jet(30.0));
+  const auto e = loop.controller.tracking_error(s, rotation_matrix(s.attitude), loop.controller.reference.jet(duration));
   r.offset = e.e.norm();
   r.speed = e.e_dot.norm();
   const auto out = loop.control(x);
@@ -663,6 +672,37 @@ TEST(AeroCascade6, CylinderWindTracksWithNoStandingOffset) {
   EXPECT_EQ(exact.inversion_failures, 0);
   // the approximate inverse leaves the offset its angle error implies (measured, bounded loosely here)
   EXPECT_LT(approx.offset, 0.05 * free.offset);
+}
+
+TEST(AeroCascade6, ClimbingHelixAt10MetresPerSecondWithAndWithoutWind) {
+  // radius 20 m at 0.5 rad/s (10 m/s, drag about 45% of the weight in still air), climbing 1 m/s,
+  // from rest at its start point. Steady circling turns the thrust axis (Omega != 0), so the
+  // thesis's (2.71) v' ~ sigma' in the feed-forward is no longer exact: a small residual error is
+  // expected from the numerical inverse, none from the drag model itself.
+  ReferenceTrajectory<double> helix;
+  helix.kind = ReferenceKind::helix;
+  helix.radius = 20.0;
+  helix.rate = 0.5;
+  helix.climb = 1.0;
+  helix.centre = Vec3<double>(-20.0, 0.0, 0.0);
+  for (const Vec3<double>& wind : {Vec3<double>(0, 0, 0), Vec3<double>(4, 0, 0)}) {
+    const WindPlant plant = wind_plant(wind);
+    DragFreeCascade k0;
+    configure_cascade(k0);
+    const WindRun free = fly_in_wind(plant, k0, helix, 40.0, 30.0);
+    const WindRun exact = fly_in_wind(plant, aero_cascade(plant, AeroInversionMethod::numerical), helix, 40.0, 30.0);
+    const WindRun approx = fly_in_wind(plant, aero_cascade(plant, AeroInversionMethod::approximate), helix, 40.0, 30.0);
+    for (const auto* r : {&free, &exact, &approx}) ASSERT_EQ(r->status, RunStatus::ok);
+    std::printf("[ helix ] wind %.0f m/s, max |e| over 30-40 s: drag-free %.3f m (attitude %.3f rad), numerical %.2e m "
+                "(attitude %.2e rad, |psi| %.2e, %d/%d not converged), approximate %.2e m\n",
+                wind.norm(), free.max_error_late, free.max_attitude_error_late, exact.max_error_late,
+                exact.max_attitude_error_late, exact.max_psi_late, exact.inversion_failures, exact.samples,
+                approx.max_error_late);
+    EXPECT_GT(free.max_error_late, 1.0);
+    EXPECT_LT(exact.max_error_late, 0.02 * free.max_error_late);
+    EXPECT_LT(approx.max_error_late, 0.1 * free.max_error_late);
+    EXPECT_EQ(exact.inversion_failures, 0);
+  }
 }
 
 }  // namespace
