@@ -705,4 +705,41 @@ TEST(AeroCascade6, ClimbingHelixAt10MetresPerSecondWithAndWithoutWind) {
   }
 }
 
+TEST(AeroCascade6, ModelAccelerationIsThePlantsControlPointAcceleration) {
+  // The controller's a = psi + a_d against the plant's sigma' = v' + c r3'', r3'' = R (Omega' x ez +
+  // Omega x (Omega x ez)), from AeroVtol6::derivative with the commanded inputs, at random states with
+  // wz = 0 (the yaw-rate term of sigma' is not modelled, as in Chapter 5). Exact at the value level:
+  // the drag is evaluated at the CG airspeed the plant uses (docs/chapter6.md section 2).
+  const WindPlant plant = wind_plant(Vec3<double>(3, -2, 0.5));
+  std::mt19937_64 rng(41);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (auto method : {AeroInversionMethod::approximate, AeroInversionMethod::numerical}) {
+    const AeroCascade k = aero_cascade(plant, method);
+    const double c = k.offset();
+    double worst = 0;
+    for (int i = 0; i < 500; ++i) {
+      RigidBodyState<double> s;
+      s.position = Vec3<double>(n(rng), n(rng), n(rng)) * 3.0;
+      s.velocity = Vec3<double>(n(rng), n(rng), n(rng)) * 5.0;
+      const Vec3<double> q = random_unit(rng) * std::sin(0.5 * std::abs(n(rng)));
+      s.attitude = Quaternion<double>{std::sqrt(1 - q.squaredNorm()), q.x(), q.y(), q.z()};
+      s.body_rate = Vec3<double>(n(rng), n(rng), 0.0);
+      const Mat3<double> R = rotation_matrix(s.attitude);
+      const auto out = k.compute(s, R, {}, 0.0);
+      const RigidBodyState<double> d = plant.derivative(s, out.input, R);
+      const Vec3<double> ez = Vec3<double>::UnitZ();
+      const Vec3<double> r3_ddot = R * (cross(d.body_rate, ez) + cross(s.body_rate, cross(s.body_rate, ez)));
+      const Vec3<double> sigma_dot = d.velocity + r3_ddot * c;
+      const Vec3<double> a_model = out.diag.psi + out.diag.a_d;
+      worst = std::max(worst, (sigma_dot - a_model).norm());
+      ASSERT_LT((sigma_dot - a_model).norm(), 1e-11 * (1 + sigma_dot.norm())) << "state " << i;
+      // and the modelled drag is the plant's (normal_drag_jet against normal_drag: rounding apart)
+      const Vec3<double> A = plant.aero_force(s, R);
+      ASSERT_LT((out.drag - A).norm(), 1e-13 * (1 + A.norm()));
+    }
+    std::printf("[ model ] %s: max |sigma'_plant - a_model| = %.1e m/s^2 at 500 states\n",
+                method == AeroInversionMethod::numerical ? "numerical" : "approximate", worst);
+  }
+}
+
 }  // namespace
