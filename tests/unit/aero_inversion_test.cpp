@@ -603,21 +603,21 @@ TEST(AeroCascade6, WithTheModelOffItIsTheDragFreeCascadeBitForBit) {
 struct WindRun {
   RunStatus status{RunStatus::ok};
   double offset = 0, speed = 0, attitude_error = 0, psi = 0, max_psi_late = 0, max_error_late = 0,
-         max_attitude_error_late = 0;
+         max_attitude_error_late = 0, final_mu = 0, settle_time = 0;
   int inversion_failures = 0, samples = 0;
   double max_iterations = 0;
 };
 
 template <class K>
 WindRun fly_in_wind(const WindPlant& plant, const K& controller, const ReferenceTrajectory<double>& ref = {},
-                    double duration = 30.0, double late = 20.0) {
+                    double duration = 30.0, double late = 20.0, const RigidBodyState<double>* start = nullptr) {
   Vtol6CascadeClosedLoop<K, WindPlant> loop;
   loop.plant = plant;
   loop.controller = controller;
   loop.controller.reference = ref;
   RigidBodyState<double> s0;
   s0.position = Vec3<double>(0, 0, -controller.offset());  // the control point at the set-point, upright at rest
-  auto x = loop.initial_state(s0);
+  auto x = loop.initial_state(start ? *start : s0);
   SimulationOptions o;
   o.duration = duration;
   o.sample_period = 0.05;
@@ -630,6 +630,7 @@ WindRun fly_in_wind(const WindPlant& plant, const K& controller, const Reference
       r.max_attitude_error_late = std::max(r.max_attitude_error_late, out.diag.attitude.error_angle);
     }
     ++r.samples;
+    if (out.mu_norm >= 0.05) r.settle_time = t + 0.05;  // |mu| < 0.05 from then on
     if constexpr (requires { out.inversion_status; }) {
       if (out.inversion_status != AeroInversionStatus::converged) ++r.inversion_failures;
       r.max_iterations = std::max(r.max_iterations, double(out.inversion_iterations));
@@ -640,6 +641,7 @@ WindRun fly_in_wind(const WindPlant& plant, const K& controller, const Reference
   const RigidBodyState<double> s = decltype(loop)::plant_state(x);
   const auto e = loop.controller.tracking_error(s, rotation_matrix(s.attitude), loop.controller.reference.jet(duration));
   r.offset = e.e.norm();
+  r.final_mu = std::sqrt(e.e.squaredNorm() + e.e_dot.squaredNorm());
   r.speed = e.e_dot.norm();
   const auto out = loop.control(x);
   r.attitude_error = out.diag.attitude.error_angle;
@@ -740,6 +742,56 @@ TEST(AeroCascade6, ModelAccelerationIsThePlantsControlPointAcceleration) {
     std::printf("[ model ] %s: max |sigma'_plant - a_model| = %.1e m/s^2 at 500 states\n",
                 method == AeroInversionMethod::numerical ? "numerical" : "approximate", worst);
   }
+}
+
+TEST(AeroCascade6, HardStartsInTheWindRunByRun) {
+  // The five Chapter 5 hard starts (scenarios/chapter5/hard_starts.yaml: nearly inverted, exactly
+  // inverted at rest, 15 m away and moving, body rates (8, -6, 0) rad/s, a 5 rad/s yaw spin) on the
+  // cylinder vehicle in the 8 m/s wind, 40 s. Nothing here is proven global; this records, run by run,
+  // whether each design recovers, and fails if a run ends in a non-finite or failed status, or if a
+  // design that recovered here (|mu| < 1e-3 at 40 s) stops doing so.
+  struct Start {
+    Vec3<double> lambda, sigma, omega;
+    double roll, pitch, yaw;
+  };
+  const Start starts[] = {
+      {{0.3, -0.2, -1.0}, {0, 0, 0}, {0, 0, 0}, 3.1, 0.02, 0},
+      {{0, 0, -1.0}, {0, 0, 0}, {0, 0, 0}, kPi, 0, 0},
+      {{12, -9, 4}, {-3, 2, 1}, {0, 0, 0}, 0, 0, 0},
+      {{0.5, 0.5, 0}, {1, -1, 0.5}, {8, -6, 0}, 0.4, -0.2, 1.0},
+      {{0.5, -0.5, 0.5}, {0, 0, 0}, {1, 1, 5}, 1.0, 0.5, 0},
+  };
+  const WindPlant plant = wind_plant(Vec3<double>(8, 0, 0));
+  DragFreeCascade k0;
+  configure_cascade(k0);
+  const AeroCascade kn = aero_cascade(plant, AeroInversionMethod::numerical);
+  const AeroCascade ka = aero_cascade(plant, AeroInversionMethod::approximate);
+  int recovered_numerical = 0, recovered_approximate = 0;
+  for (int i = 0; i < 5; ++i) {
+    const Start& st = starts[i];
+    ControlPoint6<double> p;
+    p.lambda = st.lambda;
+    p.sigma = st.sigma;
+    const Quaternion<double> q = quaternion_from_euler(EulerAngles<double>{st.roll, st.pitch, st.yaw});
+    const RigidBodyState<double> s0 = cg_from_control_point(p, q, st.omega, k0.offset());
+    const WindRun f = fly_in_wind(plant, k0, {}, 40.0, 30.0, &s0);
+    const WindRun n = fly_in_wind(plant, kn, {}, 40.0, 30.0, &s0);
+    const WindRun a = fly_in_wind(plant, ka, {}, 40.0, 30.0, &s0);
+    std::printf("[ hard start %d ] drag-free: %s, |mu(40)| %.2e, offset %.2f m | numerical: %s, |mu(40)| %.2e, settled %.1f s, "
+                "%d/%d samples not converged | approximate: %s, |mu(40)| %.2e, settled %.1f s\n",
+                i, to_string(f.status), f.final_mu, f.offset, to_string(n.status), n.final_mu, n.settle_time,
+                n.inversion_failures, n.samples, to_string(a.status), a.final_mu, a.settle_time);
+    for (const WindRun* r : {&f, &n, &a}) {
+      EXPECT_EQ(r->status, RunStatus::ok) << "start " << i;
+      EXPECT_TRUE(std::isfinite(r->final_mu)) << "start " << i;
+    }
+    recovered_numerical += n.final_mu < 1e-3;
+    recovered_approximate += a.final_mu < 5e-2;
+  }
+  std::printf("[ hard starts ] recovered to the set-point: numerical %d/5, approximate (within 5 cm) %d/5\n",
+              recovered_numerical, recovered_approximate);
+  EXPECT_EQ(recovered_numerical, 5);
+  EXPECT_EQ(recovered_approximate, 5);
 }
 
 }  // namespace
