@@ -5,7 +5,11 @@
 //   * NumericalCold:       safeguarded Newton (6.10)-(6.12) from F/|F| + implicit-function rates (6.13)-(6.15);
 //   * NumericalWarm:       the same, warm-started from the previous solution along a smooth demand
 //                          path sampled at 100 Hz (the controller's situation);
-//   * NumericalRootOnly:   Newton without the rates (warm).
+//   * NumericalRootOnly:   Newton without the rates (warm);
+//   * Controller*:         one whole control-law evaluation (plain virtual control, modified
+//                          non-negative thrust, sphere attitude error) of Cascade6Controller
+//                          (drag-free) and AeroCascade6Controller with (a) and (b), at 256 random
+//                          states in an 8 m/s wind.
 // First-order cylinder model (the spline on the cross-flow CD(Re)), Re from the speed.
 // Counters: Newton iterations and drag-model calls per evaluation (mean), non-converged fraction.
 // The demands cycle through 256 random (F, v) (|v| <= 15 m/s) or along the path, so the figures are
@@ -21,7 +25,12 @@
 
 #include "vtolkit/aero/cylinder_vehicle.hpp"
 #include "vtolkit/aero/first_order_model.hpp"
+#include "vtolkit/control/aero_cascade6_controller.hpp"
 #include "vtolkit/control/aero_thrust_inversion.hpp"
+#include "vtolkit/control/attitude_backstepping6.hpp"
+#include "vtolkit/control/cascade6_controller.hpp"
+#include "vtolkit/control/thrust_law.hpp"
+#include "vtolkit/control/virtual_control6.hpp"
 
 namespace {
 
@@ -147,5 +156,64 @@ void BM_AeroInversionApproximatePath(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_AeroInversionApproximatePath);
+
+using Law = NonNegativeThrustLaw<double, ModifiedThrustLaw<double>>;
+using VC = PlainVirtualControl6<double>;
+using Att = SphereAttitudeBackstepping<double>;
+
+template <class K>
+void configure(K& k) {
+  k.vehicle.mass = 2.0;
+  k.vehicle.Ixx = 0.05;
+  k.vehicle.Izz = 0.03;
+  k.vehicle.eccentricity = 0.2;
+  k.virtual_control.gains = TranslationalGains6<double>{1, 2, 1, 2};
+  k.attitude.d1 = 4;
+  k.attitude.d2 = 4;
+}
+
+const std::array<RigidBodyState<double>, kDemands>& random_states() {
+  static const std::array<RigidBodyState<double>, kDemands> st = [] {
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> n;
+    std::array<RigidBodyState<double>, kDemands> out;
+    for (auto& s : out) {
+      s.position = Vec3<double>(n(rng), n(rng), n(rng)) * 3.0;
+      s.velocity = Vec3<double>(n(rng), n(rng), n(rng)) * 3.0;
+      const Vec3<double> q = Vec3<double>(n(rng), n(rng), n(rng)).normalized() * 0.3;
+      s.attitude = Quaternion<double>{std::sqrt(1 - q.squaredNorm()), q.x(), q.y(), q.z()};
+      s.body_rate = Vec3<double>(n(rng), n(rng), 0.0);
+    }
+    return out;
+  }();
+  return st;
+}
+
+template <class K>
+void controller(benchmark::State& state, const K& k) {
+  const auto& st = random_states();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const RigidBodyState<double>& s = st[i++ & (kDemands - 1)];
+    benchmark::DoNotOptimize(k.compute_inputs(s, rotation_matrix(s.attitude), {}, 0.0));
+  }
+}
+
+void BM_AeroInversionControllerDragFree(benchmark::State& state) {
+  Cascade6Controller<double, VC, Law, Att> k;
+  configure(k);
+  controller(state, k);
+}
+BENCHMARK(BM_AeroInversionControllerDragFree);
+
+void BM_AeroInversionController(benchmark::State& state) {
+  AeroCascade6Controller<double, VC, Law, Att, aero::FirstOrderAeroModel<double>> k;
+  configure(k);
+  k.aero = model();
+  k.wind = Vec3<double>(8, 0, 0);
+  k.method = state.range(0) == 0 ? AeroInversionMethod::approximate : AeroInversionMethod::numerical;
+  controller(state, k);
+}
+BENCHMARK(BM_AeroInversionController)->ArgName("numerical")->Arg(0)->Arg(1);
 
 }  // namespace

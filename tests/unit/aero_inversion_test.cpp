@@ -794,4 +794,52 @@ TEST(AeroCascade6, HardStartsInTheWindRunByRun) {
   EXPECT_EQ(recovered_approximate, 5);
 }
 
+/// The controller's CN scaled by a constant (the +-20% model-mismatch case of the issue).
+struct ScaledFirstOrder {
+  aero::FirstOrderAeroModel<double> model;
+  double scale = 1.0;
+  template <class T>
+  T normal(const T& re, const T& s) const noexcept {
+    return model.normal(re, s) * T(scale);
+  }
+  aero::CoefficientJet<double> normal_jet(double re, double s, aero::JetOrder order = aero::JetOrder::second) const noexcept {
+    aero::CoefficientJet<double> j = model.normal_jet(re, s, order);
+    for (double* x : {&j.value, &j.d_re, &j.d_s, &j.d_re_re, &j.d_re_s, &j.d_s_s}) *x *= scale;
+    return j;
+  }
+};
+
+TEST(AeroCascade6, CylinderWindWithTheControllersDragOff20Percent) {
+  // The controller's CN is 0.8 or 1.2 times the plant's. The force error alone would leave about
+  // 0.2 x 5.6 N / (2 kg x 1 s^-2) = 0.56 m; measured are 1.1-1.5 m with a standing attitude error of
+  // 0.06-0.09 rad, because (as for the drag-free cascade) the modelled acceleration a != 0 at the
+  // plant's equilibrium also corrupts the feed-forward a_d' = -C1 e' - C2 (a - ...), so r3d' != 0 there.
+  // Against the drag-free 7.96 m this is still a factor 5-7.
+  using Mismatched = AeroCascade6Controller<double, WindVC, WindLaw, WindAtt, ScaledFirstOrder>;
+  const WindPlant plant = wind_plant(Vec3<double>(8, 0, 0));
+  DragFreeCascade k0;
+  configure_cascade(k0);
+  const WindRun free = fly_in_wind(plant, k0);
+  for (double scale : {0.8, 1.2}) {
+    for (auto method : {AeroInversionMethod::numerical, AeroInversionMethod::approximate}) {
+      Mismatched k;
+      configure_cascade(k);
+      k.aero.enabled = true;
+      k.aero.mass = plant.params.mass;
+      k.aero.drag = plant.drag;
+      k.aero.coefficient = ScaledFirstOrder{plant.coefficient, scale};
+      k.wind = plant.wind;
+      k.method = method;
+      const WindRun r = fly_in_wind(plant, k);
+      ASSERT_EQ(r.status, RunStatus::ok);
+      std::printf("[ mismatch ] CN x %.1f, %s: offset at 30 s %.3f m (drag-free %.3f m), attitude error %.1e rad\n", scale,
+                  method == AeroInversionMethod::numerical ? "numerical" : "approximate", r.offset, free.offset,
+                  r.attitude_error);
+      EXPECT_LT(r.offset, 0.25 * free.offset);
+      EXPECT_GT(r.offset, 0.1);  // a model error does leave an offset (no integral action)
+      EXPECT_EQ(r.inversion_failures, 0);
+    }
+  }
+}
+
 }  // namespace

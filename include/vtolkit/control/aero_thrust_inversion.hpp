@@ -302,14 +302,19 @@ AeroThrustInversion<S> solve_aero_thrust_axis(const AeroInversionModel<S, C>& mo
   // (6.10) the bracket [lo, hi] with g(lo) > 0 > g(hi)
   constexpr int kScan = 64;
   S lo = S(0), hi = S(0), glo, ghi, d_unused;
-  eval(S(0), glo, d_unused);
+  {  // g(0) from the drag gain alone (no Jacobian): A(v, f) = -c (v - (v.f) f) = -c vn nh   (6.10)
+    const S c0 = drag_gain(model.drag, model.coefficient, v, f);
+    ++evaluations;
+    glo = F.dot(nh) + c0 * vn / m;
+  }
   if (!isfinite(glo)) return fallback(AeroInversionStatus::no_bracket, 0, evaluations);
   if (abs(glo) <= g_tol) {
     hi = lo;
     ghi = glo;
   } else if (glo > S(0)) {
     hi = min(beta_v, half_pi);
-    eval(hi, ghi, d_unused);
+    if (beta_v <= half_pi) ghi = -nF * sin(beta_v);  // r3 = v/|v|: w = 0, so A = 0 exactly  (6.10)
+    else eval(hi, ghi, d_unused);
     if (!(ghi < S(0)) && abs(ghi) <= g_tol) {
       lo = hi;
       glo = ghi;
@@ -385,7 +390,7 @@ AeroThrustInversion<S> solve_aero_thrust_axis(const AeroInversionModel<S, C>& mo
   out.angle = beta;
   out.iterations = it;
   out.drag_evaluations = evaluations;
-  out.residual = detail::full_model_residual(model, F, v, out.direction.r3d, out.direction.k1);
+  out.residual = abs(g);  // F and A lie in the plane: |g| is the whole residual |k r3 + A/m - F| (6.4)
   out.status = AeroInversionStatus::converged;
   return out;
 }
