@@ -30,7 +30,7 @@
 #include "vtolkit/control/virtual_control6.hpp"
 #include "vtolkit/models/symmetric_vtol.hpp"
 #include "vtolkit/sim/simulate.hpp"
-#include "vtolkit/sim/vtol6_cascade_closed_loop.hpp"
+#include "vtolkit/sim/closed_loop.hpp"
 
 namespace {
 
@@ -168,7 +168,7 @@ void BM_Cascade6ComputeDynamic(benchmark::State& state) {
 // ---- closed loop ------------------------------------------------------------------------------
 
 template <template <class> class Att, class VC = PlainVirtualControl6<double>>
-using Loop6c = Vtol6CascadeClosedLoop<Cascade6Controller<double, VC, AnyThrustLaw<double>, Att<double>>>;
+using Loop6c = Vtol6ClosedLoop<Cascade6Controller<double, VC, AnyThrustLaw<double>, Att<double>>>;
 
 template <class Loop>
 Loop make_loop6c() {

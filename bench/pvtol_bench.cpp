@@ -22,7 +22,7 @@
 #include "vtolkit/control/plain_virtual_control.hpp"
 #include "vtolkit/control/thrust_law.hpp"
 #include "vtolkit/math/angle.hpp"
-#include "vtolkit/sim/pvtol_closed_loop.hpp"
+#include "vtolkit/sim/closed_loop.hpp"
 #include "vtolkit/sim/simulate.hpp"
 
 namespace {

@@ -14,7 +14,7 @@
 #include "vtolkit/control/any_thrust_law.hpp"
 #include "vtolkit/control/any_virtual_control.hpp"
 #include "vtolkit/control/cascade_controller.hpp"
-#include "vtolkit/sim/pvtol_closed_loop.hpp"
+#include "vtolkit/sim/closed_loop.hpp"
 #include "vtolkit/sim/simulate.hpp"
 
 namespace {

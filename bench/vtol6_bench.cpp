@@ -24,7 +24,7 @@
 #include "vtolkit/models/symmetric_vtol.hpp"
 #include "vtolkit/models/vtol6.hpp"
 #include "vtolkit/sim/simulate.hpp"
-#include "vtolkit/sim/vtol6_closed_loop.hpp"
+#include "vtolkit/sim/closed_loop.hpp"
 
 namespace {
 

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,7 +26,6 @@
 #include "io/run_output.hpp"
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
-#include "registry/vtol6_registry.hpp"
 #include "reproduce/reproduce.hpp"
 
 namespace {
@@ -42,36 +42,22 @@ std::string fmt(double v, int prec = 4) {
   return b;
 }
 
-/// The summary's names for the metrics, which differ by model (run_scenario's metric conventions:
-/// registry.hpp, vtol6_registry.hpp, cascade6_registry.hpp).
-struct SummaryLabels {
-  const char *u1_cost, *u2_cost, *u1, *u2, *turns;  ///< turns: null for 6DOF (final tilt instead)
-};
-
-SummaryLabels summary_labels(const Scenario& s) {
-  if (is_rigid_body_model(s.model.type)) {
-    if (s.controller.type == "cascade")  // u1 = Tz/m, u2 = lateral angular acceleration
-      return {"int(|Tz|/m-g)dt", "int|u2|dt (u2 = |(l Ty, l Tx)|/Ixx)", "Tz/m", "|u2|", nullptr};
-    return {"int(|Tz|/m-g)dt", "int|tau|dt", "Tz [N]", "|tau|", nullptr};  // u1 = Tz, u2 = |tau|
-  }
-  return {"int(|u1|-g)dt", "int|u2|dt", "u1", "|u2|", "roll turns"};
-}
-
+/// The run summary: the status, then every metric of the plant with its unit (the plant defines
+/// them, so two controllers on one plant print the same quantities).
 void print_summary(const Scenario& s, const RunResult& r, std::ostream& out) {
-  const auto& m = r.metrics;
-  const SummaryLabels l = summary_labels(s);
   out << (s.name.empty() ? s.source : s.name) << ": status " << to_string(r.report.status)
       << " at t = " << fmt(r.report.t_end) << " s (" << r.report.steps << " steps, "
       << r.report.rhs_evaluations << " rhs evaluations, " << r.report.events << " events)\n";
-  out << "  int|mu|dt " << fmt(m.cost_mu) << "   " << l.u1_cost << " " << fmt(m.cost_u1)
-      << "   " << l.u2_cost << " " << fmt(m.cost_u2) << "   total " << fmt(m.cost_total) << "\n";
-  out << "  peak |mu| " << fmt(m.peak_mu) << "   " << l.u1 << "(0) " << fmt(m.initial_u1) << "   " << l.u1
-      << " in [" << fmt(m.min_u1) << ", " << fmt(m.peak_u1) << "]   max" << l.u2 << " " << fmt(m.peak_abs_u2)
-      << "   settle(|mu|<" << fmt(m.settle_tolerance) << ") "
-      << (m.settle_time ? fmt(*m.settle_time) + " s" : std::string("not settled"))
-      << (l.turns ? std::string("   ") + l.turns + " " + fmt(m.turns, 3)
-                  : std::string("   final tilt ") + fmt(m.final_theta, 3) + " rad")
-      << "\n";
+  if (!r.plant) return;
+  std::string costs, others;
+  for (const MetricSpec& m : r.plant->metrics) {
+    const std::optional<double> v = m.value(r.metrics);
+    std::string item = m.name + " " + (v ? fmt(*v) : std::string("-")) + " [" + m.unit + "]";
+    if (m.name == "settle_time" && !v) item = "settle_time not settled (|mu| < " + fmt(r.metrics.settle_tolerance) + ")";
+    std::string& line = m.name.rfind("cost_", 0) == 0 ? costs : others;
+    line += (line.empty() ? "  " : "   ") + item;
+  }
+  out << costs << "\n" << others << "\n";
 }
 
 /// An output target that cannot be written is bad input. Checked for every target before anything
@@ -158,8 +144,27 @@ int cmd_reproduce(const std::string& name, const std::string& out_dir, bool plot
   return 0;
 }
 
+/// A default scenario of a controller on a plant (for the column lists of `vtolkit list`).
+std::optional<Scenario> default_scenario(const std::string& plant, const std::string& controller,
+                                         const std::string& extra) {
+  for (const char* model_extra : {"", ", epsilon: 0.1"}) {
+    try {
+      return load_scenario_text("model: {type: " + plant + model_extra + "}\ncontroller: {type: " + controller + extra +
+                                    "}\ninitial_state: {}\nsimulation: {duration: 1}\n",
+                                "<list>");
+    } catch (const std::exception&) {
+    }
+  }
+  return std::nullopt;
+}
+
+void print_columns(const std::vector<std::string>& cols) {
+  std::cout << "  ";
+  for (std::size_t i = 0; i < cols.size(); ++i) std::cout << (i ? "," : "") << cols[i];
+  std::cout << "\n";
+}
+
 int cmd_list() {
-  std::string section;
   for (const auto& c : component_specs()) {
     if (c.section == "scenario") {
       std::cout << "Scenario files are YAML with the sections below (vtolkit run FILE).\n";
@@ -185,27 +190,36 @@ int cmd_list() {
       std::cout << (p.units.empty() ? "" : "[" + p.units + "] ") << p.meaning;
       if (p.kind == ParamKind::choice) {
         std::cout << " {";
-        for (std::size_t i = 0; i < p.choices.size(); ++i)
-          std::cout << (i ? " | " : "") << p.choices[i];
+        for (std::size_t i = 0; i < p.choices.size(); ++i) std::cout << (i ? " | " : "") << p.choices[i];
         std::cout << "}";
+      }
+      if (!p.plants.empty()) {
+        std::cout << " (model.type ";
+        for (std::size_t i = 0; i < p.plants.size(); ++i) std::cout << (i ? " | " : "") << p.plants[i];
+        std::cout << " only)";
       }
       std::cout << "\n";
     }
+    if (c.section == "model") {  // the plant's metrics and columns (the same for every controller)
+      const PlantEntry& plant = plant_entry(c.name);
+      std::cout << "  metrics (every controller on this model is measured by these):\n";
+      for (const auto& m : plant.metrics) std::cout << "    " << m.name << " [" << m.unit << "]: " << m.definition << "\n";
+      std::cout << "  CSV columns of every run on it (then the controller's diagnostics";
+      if (is_rigid_body_model(c.name)) std::cout << ", then the drag columns with model.aero";
+      std::cout << "):\n";
+      print_columns(plant.state_columns);
+    }
+    if (c.section == "controller") {  // the controller's own columns, per plant
+      for (const auto& plant : c.models) {
+        const std::string extra = c.name == "cascade" ? ", virtual_control: dynamic" : "";
+        if (const auto s = default_scenario(plant, c.name, extra)) {
+          std::cout << "  diagnostic columns on " << plant << (extra.empty() ? "" : " (with virtual_control: dynamic)")
+                    << ":\n";
+          print_columns(controller_entry(*s).diagnostic_columns(*s));
+        }
+      }
+    }
   }
-  ControllerConfig dyn;
-  dyn.virtual_control = "dynamic";
-  std::cout << "\nCSV columns of a PVTOL run (the last six only with a saturated/dynamic virtual "
-               "control):\n  ";
-  const auto cols = pvtol_columns(dyn);
-  for (std::size_t i = 0; i < cols.size(); ++i) std::cout << (i ? "," : "") << cols[i];
-  std::cout << "\n\nCSV columns of a PVTOL feedback-linearisation run:\n  ";
-  const auto fl = pvtol_feedback_columns();
-  for (std::size_t i = 0; i < fl.size(); ++i) std::cout << (i ? "," : "") << fl[i];
-  std::cout << "\n\nCSV columns of a 6DOF run (vtol6, symmetric-vtol; SI units: m, m/s, rad, rad/s, N, "
-               "N m; T_x, T_y = E tau; T_z_bar = Tz - m c (wx^2 + wy^2)):\n  ";
-  const auto v6 = vtol6_columns();
-  for (std::size_t i = 0; i < v6.size(); ++i) std::cout << (i ? "," : "") << v6[i];
-  std::cout << "\n";
   return 0;
 }
 

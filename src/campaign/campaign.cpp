@@ -129,12 +129,8 @@ std::vector<std::string> CampaignSpec::sampled_keys() const {
   return k;
 }
 
-const std::vector<std::string>& campaign_metric_names() {
-  static const std::vector<std::string> names = {
-      "cost_mu",     "cost_u1",  "cost_u2",    "cost_total", "peak_mu",     "peak_u1",
-      "min_u1",      "peak_abs_u2", "peak_psi", "initial_u1", "final_mu",   "final_theta",
-      "turns",       "settle_time"};
-  return names;
+const std::vector<std::string>& campaign_metric_names(const CampaignSpec& c) {
+  return plant_entry(c.model_type).metric_names_ref();
 }
 
 namespace {
@@ -233,20 +229,9 @@ CampaignSpec load_campaign_impl(const std::string& path, const std::vector<Overr
     common.push_back({"simulation.duration", h.Scalar(), path, h.Mark().line + 1, h.Mark().column + 1});
   }
 
-  // metrics
-  if (root["metrics"]) {
-    const YAML::Node m = root["metrics"];
-    if (!m.IsSequence()) fail(path, m, "metrics", "expected a list of metric names");
-    for (std::size_t i = 0; i < m.size(); ++i) {
-      const std::string name = m[i].Scalar();
-      const auto& all = campaign_metric_names();
-      if (std::find(all.begin(), all.end(), name) == all.end())
-        fail(path, m[i], "metrics", "unknown metric \"" + name + "\"; expected one of: " + join(all));
-      c.metrics.push_back(name);
-    }
-  } else {
-    c.metrics = {"cost_mu", "cost_u1", "cost_u2", "cost_total", "peak_abs_u2", "settle_time"};
-  }
+  // metrics (checked against the plant's once the scenarios are known, below)
+  if (root["metrics"] && !root["metrics"].IsSequence())
+    fail(path, root["metrics"], "metrics", "expected a list of metric names");
 
   // sampling
   {
@@ -423,6 +408,25 @@ CampaignSpec load_campaign_impl(const std::string& path, const std::vector<Overr
     }
   }
 
+  // the plant: every controller runs on the template's model, and its metrics are the campaign's
+  c.model_type = c.controllers.empty() ? std::string("pvtol") : c.controllers.front().scenario.model.type;
+  {
+    const PlantEntry& plant = plant_entry(c.model_type);
+    if (root["metrics"]) {
+      const YAML::Node m = root["metrics"];
+      for (std::size_t i = 0; i < m.size(); ++i) {
+        const std::string name = m[i].Scalar();
+        if (!plant.find_metric(name))
+          fail(path, m[i], "metrics",
+               "unknown metric \"" + name + "\" for model " + c.model_type + "; expected one of: " +
+                   join(plant.metric_names()));
+        c.metrics.push_back(name);
+      }
+    } else {
+      c.metrics = {"cost_mu", "cost_u1", "cost_u2", "cost_total", "peak_abs_u2", "settle_time"};
+    }
+  }
+
   // fingerprint: the resolved campaign (after --set) and every resolved scenario
   {
     YAML::Emitter em;
@@ -534,7 +538,7 @@ std::string header_line(const CampaignSpec& c) {
   std::string h = "run,controller";
   for (const auto& k : c.sampled_keys()) h += "," + k;
   h += ",status,t_end";
-  for (const auto& m : campaign_metric_names()) h += "," + m;
+  for (const auto& m : campaign_metric_names(c)) h += "," + m;
   h += ",steps,rhs_evaluations,events";
   return h;
 }
@@ -559,11 +563,12 @@ RunRow execute_run(const CampaignSpec& c, std::uint64_t i) {
       if (!(norm > 0) || !std::isfinite(norm)) invalid = "sampled quaternion is zero";
       else for (double& x : q) x /= norm;
     }
+    const auto& names = campaign_metric_names(c);
     text += std::to_string(i) + "," + v.label;
     for (double x : values) text += "," + csv_number(x);
     if (!invalid.empty()) {
       text += ",invalid,0";
-      for (std::size_t m = 0; m < campaign_metric_names().size(); ++m) text += ",";
+      for (std::size_t m = 0; m < names.size(); ++m) text += ",";
       text += ",0,0,0\n";
       continue;
     }
@@ -572,16 +577,15 @@ RunRow execute_run(const CampaignSpec& c, std::uint64_t i) {
       r = run_scenario(s, false);
     } catch (const std::exception&) {
       text += ",failed,0";
-      for (std::size_t m = 0; m < campaign_metric_names().size(); ++m) text += ",";
+      for (std::size_t m = 0; m < names.size(); ++m) text += ",";
       text += ",0,0,0\n";
       continue;
     }
-    const RunMetrics& m = r.metrics;
     text += std::string(",") + to_string(r.report.status) + "," + csv_number(r.report.t_end);
-    for (double x : {m.cost_mu, m.cost_u1, m.cost_u2, m.cost_total, m.peak_mu, m.peak_u1, m.min_u1,
-                     m.peak_abs_u2, m.peak_psi, m.initial_u1, m.final_mu, m.final_theta, m.turns})
-      text += "," + csv_number(x);
-    text += "," + (m.settle_time ? csv_number(*m.settle_time) : std::string());
+    for (const auto& name : names) {  // the plant's metrics; an undefined one is an empty field
+      const std::optional<double> x = r.metric(name);
+      text += "," + (x ? csv_number(*x) : std::string());
+    }
     text += "," + std::to_string(r.report.steps) + "," + std::to_string(r.report.rhs_evaluations) +
             "," + std::to_string(r.report.events) + "\n";
   }
@@ -730,8 +734,18 @@ CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
                    {"runs", c.runs}, {"seed", c.seed}, {"controllers", rq.controllers},
                    {"sampled_keys", c.sampled_keys()}, {"metrics", c.metrics}};
   j["statistics"] = nlohmann::json::parse(sr.json);
+  // what each summarised metric measures, in its unit (the plant's definitions: every controller
+  // of the campaign is measured the same way)
+  const PlantEntry& plant = plant_entry(c.model_type);
+  std::string defs = "metrics (model " + c.model_type + ", the same definition for every controller):\n";
+  for (const auto& name : c.metrics) {
+    const MetricSpec* m = plant.find_metric(name);
+    j["metric_definitions"][name] = {{"unit", m->unit}, {"definition", m->definition}};
+    defs += "  " + name + " [" + m->unit + "]: " + m->definition + "\n";
+  }
+  j["campaign"]["model"] = c.model_type;
   write_file_atomically(summary, [&](std::ostream& s) { s << j.dump(2) << "\n"; });
-  out.summary_table = sr.table;
+  out.summary_table = sr.table + defs;
   out.complete = true;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -47,6 +47,7 @@ struct CampaignSpec {
   std::uint64_t runs = 0;
   std::uint64_t seed = 0;
   std::vector<std::string> metrics;  ///< summarised metrics (runs.csv always holds all)
+  std::string model_type;            ///< the plant every controller runs on (its metrics)
   std::string fingerprint;           ///< resolved description; --resume requires it unchanged
   std::vector<std::string> sampled_keys() const;
 };
@@ -58,8 +59,8 @@ CampaignSpec load_campaign_file(const std::string& path, const std::vector<Overr
 /// on (seed, run, sampler index), never on the thread that draws them.
 std::vector<double> sample_run(const CampaignSpec& spec, std::uint64_t run);
 
-/// Every metric name a run reports, in runs.csv order.
-const std::vector<std::string>& campaign_metric_names();
+/// Every metric name a run of this campaign reports (its plant's), in runs.csv order.
+const std::vector<std::string>& campaign_metric_names(const CampaignSpec& c);
 
 struct CampaignOptions {
   std::string output_dir;

@@ -23,9 +23,6 @@ void write_csv(std::ostream& out, const TimeSeries& s) {
   }
 }
 
-namespace {
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-}  // namespace
 
 std::string summary_json(const Scenario& s, const RunResult& r) {
   nlohmann::json j;
@@ -43,22 +40,18 @@ std::string summary_json(const Scenario& s, const RunResult& r) {
   j["status"] = to_string(r.report.status);
   j["t_end"] = r.report.t_end;
   if (!r.report.message.empty()) j["message"] = r.report.message;
-  const auto& m = r.metrics;
-  j["metrics"] = {{"cost_mu", finite_or_null(m.cost_mu)},
-                  {"cost_u1", finite_or_null(m.cost_u1)},
-                  {"cost_u2", finite_or_null(m.cost_u2)},
-                  {"cost_total", finite_or_null(m.cost_total)},
-                  {"peak_mu", finite_or_null(m.peak_mu)},
-                  {"peak_u1", finite_or_null(m.peak_u1)},
-                  {"min_u1", finite_or_null(m.min_u1)},
-                  {"peak_abs_u2", finite_or_null(m.peak_abs_u2)},
-                  {"peak_psi", finite_or_null(m.peak_psi)},
-                  {"initial_u1", finite_or_null(m.initial_u1)},
-                  {"final_mu", finite_or_null(m.final_mu)},
-                  {"final_theta", finite_or_null(m.final_theta)},
-                  {"turns", finite_or_null(m.turns)},
-                  {"settle_time", m.settle_time ? nlohmann::json(*m.settle_time) : nlohmann::json()},
-                  {"settle_tolerance", m.settle_tolerance}};
+  // the plant's metrics (the same definitions for every controller on it), with their units
+  if (r.plant) {
+    nlohmann::json& m = j["metrics"];
+    m = nlohmann::json::object();
+    for (const MetricSpec& spec : r.plant->metrics) {
+      const std::optional<double> v = spec.value(r.metrics);
+      m[spec.name] = v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json();
+      j["metric_units"][spec.name] = spec.unit;
+    }
+    m["settle_tolerance"] = r.metrics.settle_tolerance;
+    j["model"] = r.plant->name;
+  }
   return j.dump(2) + "\n";
 }
 

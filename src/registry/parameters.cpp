@@ -1,12 +1,13 @@
 #include "registry/parameters.hpp"
 
 #include "aero/aero_config.hpp"
+#include "registry/registry.hpp"
 
 namespace vtolkit::app {
-namespace {
+namespace param {
 
 ParamSpec num(std::string key, std::string def, std::string units, std::string meaning,
-              double min = -1e300, bool min_exclusive = false, double max = 1e300) {
+              double min, bool min_exclusive, double max) {
   ParamSpec p;
   p.key = std::move(key);
   p.kind = ParamKind::number;
@@ -44,6 +45,15 @@ ParamSpec text(std::string key, std::string meaning) {
   p.meaning = std::move(meaning);
   return p;
 }
+
+ParamSpec only_for(ParamSpec p, std::vector<std::string> plants) {
+  p.plants = std::move(plants);
+  return p;
+}
+}  // namespace param
+
+namespace {
+using namespace param;
 
 /// A required top-level section of a scenario file.
 ParamSpec section(std::string key, std::string meaning) {
@@ -102,88 +112,6 @@ std::vector<ComponentSpec> build() {
                 nonnegative("quaternion_gain", "1.0", "1/s",
                             "re-normalisation gain k of q' = q (0, Omega)/2 + k (1 - |q|^2) q")}});
   for (const ParamSpec& p : aero_param_specs()) v.back().params.push_back(p);  // model.aero (2.49)-(2.57)
-  v.push_back(
-      {"controller", "cascade",
-       "Cascade: virtual control -> inversion (k1, k2) -> thrust law -> roll backstepping. "
-       "6DOF (symmetric-vtol, Chapter 5): inversion to thrust and thrust direction r3d, attitude "
-       "backstepping of r3 (angles or sphere), tau_z = -k wz; horizontal axes take the c11/c12 "
-       "gains, the vertical axis c21/c22; b0 defaults to g/2.",
-       "Ch. 3 (3.17)-(3.37), (3.56), (3.62), (3.69)-(3.70); Ch. 4 (4.2), (4.14)-(4.17), (4.18)-(4.24), "
-       "(4.44)-(4.45); Ch. 5 (spec chapters5-7.md sections 2-3, docs/chapter5.md)",
-       {choice("thrust_law", "modified-nonnegative",
-               {"conventional", "modified", "modified-nonnegative", "weighted",
-                "weighted-nonnegative"},
-               "u1 law: k1 (3.23) | k1 cos zeta1 (3.56) | max(0, k1 cos zeta1) (3.62) | "
-               "min |W psi| (3.69) | its non-negative clamp"),
-        nonnegative("weight_ratio", "1.0", "-",
-                    "wx^2/wy^2 of the weighted law (3.66); 0 = vertical linearisation (3.70)"),
-        choice("virtual_control", "plain", {"plain", "saturated", "dynamic"},
-               "a_d: -C1 lambda - C2 sigma (4.2, controller A) | [a_dx, b0 phi(a_dy)] (4.14, "
-               "controller B) | a_d + delta with added dynamics (4.18-4.23, controller C)"),
-        num("b0", "0.5", "m/s^2", "saturated: vertical bound of a_d, 0 < b0 < g (4.14)", 0.0, true),
-        choice("saturation", "tanh", {"tanh", "algebraic", "arctan"},
-               "saturated: phi = tanh s | s/sqrt(1+s^2) | (2/pi) atan(pi s/2)"),
-        num("c0", "0.8", "-", "dynamic: radius of the active region |a_d - g| < c0 g, 0 < c0 < 1",
-            0.0, true, 1.0),
-        positive("D1", "100", "1/s^2", "dynamic: delta stiffness (4.22)"),
-        positive("D2", "20", "1/s", "dynamic: delta damping (4.22)"),
-        nonnegative("K", "50", "-", "dynamic: deflection gain of h2 (4.45)"),
-        choice("repulsion", "thesis", {"thesis", "inverse"},
-               "dynamic: f(s) = 1/s + s/(c0 g)^2 - 2/(c0 g) (4.44) | 1/s - 1/(c0 g)"),
-        choice("deflection", "thesis", {"thesis", "thesis-raw", "none"},
-               "dynamic: h2 of (4.45), sliding (Filippov) where its switching surface attracts | "
-               "(4.45) with the literal sign() (chatters there) | h2 = 0 (radial repulsion only)"),
-        positive("gains.c11", "1.0", "1/s^2", "horizontal position gain (3.17)"),
-        positive("gains.c12", "2.0", "1/s", "horizontal velocity gain (3.17)"),
-        positive("gains.c21", "1.0", "1/s^2", "vertical position gain (3.17)"),
-        positive("gains.c22", "2.0", "1/s", "vertical velocity gain (3.17)"),
-        positive("gains.d1", "1.0", "1/s^2", "roll-error stiffness (3.25)"),
-        positive("gains.d2", "2.0", "1/s", "roll-error damping (3.25)"),
-        nonnegative("epsilon", "model.epsilon", "m",
-                    "coupling assumed by the controller (model mismatch studies; PVTOL only)"),
-        positive("gravity", "model.gravity", "m/s^2", "g assumed by the controller"),
-        choice("attitude_error", "sphere", {"angles", "sphere"},
-               "6DOF: roll/pitch errors with exact linear dynamics (singular at pitch +-pi/2) | "
-               "geometric error on S^2, V' = -d2 |e_w|^2 (docs/chapter5.md)"),
-        nonnegative("yaw_damping", "0.02", "N m s", "6DOF: k of tau_z = -k wz (2.45)"),
-        choice("reference.type", "constant", {"constant", "step", "helix"},
-               "6DOF reference lambda_r(t) of the control point: position | position, then `to` "
-               "from `time` | centre + radius (cos, sin)(rate t + phase) + climb t Ez"),
-        num("reference.position.x", "0", "m", "6DOF reference: constant / step-before x"),
-        num("reference.position.y", "0", "m", "6DOF reference: constant / step-before y"),
-        num("reference.position.z", "0", "m", "6DOF reference: constant / step-before z"),
-        num("reference.to.x", "0", "m", "6DOF step reference: x from `time` on"),
-        num("reference.to.y", "0", "m", "6DOF step reference: y from `time` on"),
-        num("reference.to.z", "0", "m", "6DOF step reference: z from `time` on"),
-        nonnegative("reference.time", "1.0", "s", "6DOF step reference: step time"),
-        num("reference.centre.x", "0", "m", "6DOF helix: centre x"),
-        num("reference.centre.y", "0", "m", "6DOF helix: centre y"),
-        num("reference.centre.z", "0", "m", "6DOF helix: centre z at t = 0"),
-        nonnegative("reference.radius", "1.0", "m", "6DOF helix: radius"),
-        num("reference.rate", "0.5", "rad/s", "6DOF helix: angular rate"),
-        num("reference.phase", "0", "rad", "6DOF helix: phase at t = 0"),
-        num("reference.climb", "0", "m/s", "6DOF helix: vertical speed (0 = circle)")}});
-  v.back().models = {"pvtol", "symmetric-vtol"};
-  v.push_back(
-      {"controller", "feedback-linearisation",
-       "Input-output feedback linearisation at the CG, the non-minimum-phase baseline: outputs "
-       "(x, y, z, yaw) [6DOF] or (x, y) [PVTOL, eps > 0] follow x'' = -kp (x - target) - kd x' "
-       "exactly; the attitude follows the unstable zero dynamics. Inverts the model exactly. "
-       "6DOF yaw: linearise (psi is an output; singular at pitch +-pi/2) | damp (tau_z = -k wz, "
-       "outputs x, y, z only, regular everywhere: Fig. 2.7).",
-       "(2.31)-(2.34), zero dynamics (2.39)-(2.42) corrected; PVTOL: static, det = -eps",
-       {num("target.x", "0", "m", "set-point of x"),
-        num("target.y", "0", "m", "set-point of y (PVTOL: the vertical)"),
-        num("target.z", "0", "m", "set-point of z (6DOF)"),
-        num("target.yaw", "0", "rad", "set-point of yaw psi (6DOF, yaw: linearise)"),
-        positive("gains.kp", "1.0", "1/s^2", "position gain of the linear design (2.34)"),
-        positive("gains.kd", "2.0", "1/s", "velocity gain of the linear design (2.34)"),
-        positive("gains.yaw_kp", "1.0", "1/s^2", "yaw gain (6DOF, yaw: linearise)"),
-        positive("gains.yaw_kd", "2.0", "1/s", "yaw-rate gain (6DOF, yaw: linearise)"),
-        choice("yaw", "linearise", {"linearise", "damp"},
-               "6DOF yaw channel: psi as the fourth output (2.32) | tau_z = -k wz (2.45)"),
-        nonnegative("yaw_damping", "0", "N m s", "k of tau_z = -k wz (6DOF, yaw: damp)")}});
-  v.back().models = {"pvtol", "vtol6", "symmetric-vtol"};
   v.push_back({"initial_state", "",
                "Initial state, in control-point coordinates (lambda_*, sigma_*) or CG coordinates "
                "(x, vx, y, vy), not both; theta and omega are shared. Unset entries are 0.",
@@ -266,7 +194,17 @@ std::vector<ComponentSpec> build() {
 }  // namespace
 
 const std::vector<ComponentSpec>& component_specs() {
-  static const std::vector<ComponentSpec> specs = build();
+  static const std::vector<ComponentSpec> specs = [] {
+    std::vector<ComponentSpec> v = build();
+    // one component per registered controller, after the models (the order `vtolkit list` prints)
+    std::size_t at = 0;
+    while (at < v.size() && (v[at].section == "scenario" || v[at].section == "model")) ++at;
+    std::vector<ComponentSpec> controllers;
+    for (const ControllerEntry& e : controller_registry())
+      controllers.push_back({"controller", e.name, e.summary, e.thesis, e.params, e.plants});
+    v.insert(v.begin() + static_cast<std::ptrdiff_t>(at), controllers.begin(), controllers.end());
+    return v;
+  }();
   return specs;
 }
 

@@ -20,6 +20,15 @@ struct ParamSpec {
   double max = 1e300;
   bool min_exclusive = false;
   bool required = false;
+  /// Model types this key applies to (empty: every model the component applies to); a key given
+  /// for another model is refused with a message that says which models it is for.
+  std::vector<std::string> plants{};
+  bool applies_to(const std::string& model) const {
+    if (plants.empty()) return true;
+    for (const auto& m : plants)
+      if (m == model) return true;
+    return false;
+  }
 };
 
 struct ComponentSpec {
@@ -43,7 +52,21 @@ struct ComponentSpec {
   }
 };
 
-/// Every component known to the registry, in the order `vtolkit list` prints them.
+/// Builders of parameter specs (used by the tables and the registrations).
+namespace param {
+ParamSpec num(std::string key, std::string def, std::string units, std::string meaning,
+              double min = -1e300, bool min_exclusive = false, double max = 1e300);
+ParamSpec positive(std::string key, std::string def, std::string units, std::string meaning);
+ParamSpec nonnegative(std::string key, std::string def, std::string units, std::string meaning);
+ParamSpec choice(std::string key, std::string def, std::vector<std::string> choices, std::string meaning);
+ParamSpec text(std::string key, std::string meaning);
+/// The same spec restricted to some model types.
+ParamSpec only_for(ParamSpec p, std::vector<std::string> plants);
+}  // namespace param
+
+/// Every component known to the registry, in the order `vtolkit list` prints them: the model,
+/// initial-state and simulation sections of this table, and one component per registered
+/// controller (registry.hpp) generated from its entry.
 const std::vector<ComponentSpec>& component_specs();
 
 /// The component of `section` named `name` (nullptr if none).

@@ -164,9 +164,9 @@ ReproduceResult reproduce_figure(const FigureReproduction& fr, const ReproduceOp
     t << "\n";
   };
   row("status", [](const RunResult& r) { return std::string(to_string(r.report.status)); });
-  row("int |mu| dt", [](const RunResult& r) { return fmt(r.metrics.cost_mu); });
-  row("int (|u1| - g) dt", [](const RunResult& r) { return fmt(r.metrics.cost_u1); });
-  row("int |u2| dt", [](const RunResult& r) { return fmt(r.metrics.cost_u2); });
+  row("int |mu| dt", [](const RunResult& r) { return fmt(r.metric_or_nan("cost_mu")); });
+  row("int (|u1| - g) dt", [](const RunResult& r) { return fmt(r.metric_or_nan("cost_u1")); });
+  row("int |u2| dt", [](const RunResult& r) { return fmt(r.metric_or_nan("cost_u2")); });
   row("peak |mu|", [](const RunResult& r) { return fmt(r.metrics.peak_mu); });
   row("u1(0)", [](const RunResult& r) { return fmt(r.metrics.initial_u1); });
   row("peak u1", [](const RunResult& r) { return fmt(r.metrics.peak_u1); });

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -10,6 +11,7 @@
 
 #include "aero/aero_config.hpp"
 #include "registry/parameters.hpp"
+#include "registry/registry.hpp"
 #include "vtolkit/math/rotation.hpp"
 
 namespace vtolkit::app {
@@ -81,12 +83,14 @@ class Parser {
   /// Validate the entries of a section against a component; returns key -> node.
   std::map<std::string, YAML::Node> validate(const YAML::Node& section, const std::string& name,
                                              const ComponentSpec& spec,
-                                             const std::set<std::string>& ignore = {}) const {
+                                             const std::set<std::string>& ignore = {},
+                                             const std::string& model = "") const {
     std::vector<Entry> entries;
     flatten(section, "", name, entries);
     std::map<std::string, YAML::Node> values;
     std::vector<std::string> allowed;
-    for (const auto& p : spec.params) allowed.push_back(p.key);
+    for (const auto& p : spec.params)
+      if (model.empty() || p.applies_to(model)) allowed.push_back(p.key);
     for (const auto& e : entries) {
       const std::string full = name + "." + e.key;
       if (ignore.count(e.key)) continue;
@@ -97,11 +101,15 @@ class Parser {
              "unknown key" + std::string(spec.name.empty() ? "" : " for " + spec.section + " type '" + spec.name + "'") +
                  "; expected one of: " + join(allowed));
       }
+      if (!model.empty() && !p->applies_to(model)) {
+        const YAML::Node at = key_nodes_.count(full) ? key_nodes_.at(full) : e.node;
+        fail(at, full, "applies to model.type " + join(p->plants) + " only, not " + model);
+      }
       check_value(e.node, full, *p);
       values[e.key] = e.node;
     }
     for (const auto& p : spec.params)
-      if (p.required && !values.count(p.key))
+      if (p.required && (model.empty() || p.applies_to(model)) && !values.count(p.key))
         fail(section, name + "." + p.key, "missing required field (" + p.meaning + ")");
     return values;
   }
@@ -211,20 +219,6 @@ const std::vector<NumericKey>& numeric_keys() {
   static const std::vector<NumericKey> keys = {
       {"model.gravity", [](Scenario& s, double v) { s.model.gravity = v; }},
       {"model.epsilon", [](Scenario& s, double v) { s.model.epsilon = v; }},
-      {"controller.weight_ratio", [](Scenario& s, double v) { s.controller.weight_ratio = v; }},
-      {"controller.gains.c11", [](Scenario& s, double v) { s.controller.c11 = v; }},
-      {"controller.gains.c12", [](Scenario& s, double v) { s.controller.c12 = v; }},
-      {"controller.gains.c21", [](Scenario& s, double v) { s.controller.c21 = v; }},
-      {"controller.gains.c22", [](Scenario& s, double v) { s.controller.c22 = v; }},
-      {"controller.gains.d1", [](Scenario& s, double v) { s.controller.d1 = v; }},
-      {"controller.gains.d2", [](Scenario& s, double v) { s.controller.d2 = v; }},
-      {"controller.epsilon", [](Scenario& s, double v) { s.controller.epsilon = v; }},
-      {"controller.gravity", [](Scenario& s, double v) { s.controller.gravity = v; }},
-      {"controller.b0", [](Scenario& s, double v) { s.controller.b0 = v; }},
-      {"controller.c0", [](Scenario& s, double v) { s.controller.c0 = v; }},
-      {"controller.D1", [](Scenario& s, double v) { s.controller.D1 = v; }},
-      {"controller.D2", [](Scenario& s, double v) { s.controller.D2 = v; }},
-      {"controller.K", [](Scenario& s, double v) { s.controller.K = v; }},
       // 6DOF models (vtol6, symmetric-vtol): the rigid-body parameters; symmetric-vtol has no
       // inertia.yy (Iyy = Ixx, kept so by inertia.xx)
       {"model.mass", [](Scenario& s, double v) { Rb::model(s).mass = v; }},
@@ -285,10 +279,16 @@ const std::vector<NumericKey>& numeric_keys() {
 /// The table entry of a numeric key. With a model type, the model and initial_state sections are
 /// looked up in that model's components (model.mass exists for vtol6, not for the PVTOL); without
 /// one, and for the other sections, in the first component of the section that has the key.
-const ParamSpec* spec_of(const std::string& key, const std::string& model_type = "") {
+const ParamSpec* spec_of(const std::string& key, const std::string& model_type = "",
+                         const std::string& controller_type = "") {
   const auto dot = key.find('.');
   if (dot == std::string::npos) return nullptr;
   const std::string section = key.substr(0, dot), rest = key.substr(dot + 1);
+  if (!controller_type.empty() && section == "controller") {
+    const ComponentSpec* c = find_component("controller", controller_type);
+    const ParamSpec* p = c ? c->find(rest) : nullptr;
+    return p && p->applies_to(model_type) ? p : nullptr;
+  }
   if (!model_type.empty() && (section == "model" || section == "initial_state")) {
     const ComponentSpec* c = section == "model" ? find_component("model", model_type)
                                                 : find_component_for_model("initial_state", model_type);
@@ -363,97 +363,6 @@ void apply_override(YAML::Node root, const Override& o) {
 double default_number(const ComponentSpec& spec, const std::string& key) {
   const ParamSpec* p = spec.find(key);
   return p ? std::stod(p->default_text) : 0.0;
-}
-
-/// controller.type feedback-linearisation: the set-point and gains; the 6DOF-only keys are refused
-/// for the PVTOL, which also needs eps > 0 (section 2.4.2.2; at eps = 0 the decoupling matrix is
-/// singular and only a dynamic extension would linearise it).
-void parse_feedback_linearisation(const Parser& P, const YAML::Node& n,
-                                  const std::map<std::string, YAML::Node>& v, const YAML::Node& root,
-                                  Scenario& sc) {
-  ControllerConfig::FeedbackLinearisation f;
-  f.target = {Parser::number(v, "target.x", 0.0), Parser::number(v, "target.y", 0.0),
-              Parser::number(v, "target.z", 0.0)};
-  f.target_yaw = Parser::number(v, "target.yaw", 0.0);
-  f.kp = Parser::number(v, "gains.kp", f.kp);
-  f.kd = Parser::number(v, "gains.kd", f.kd);
-  f.yaw_kp = Parser::number(v, "gains.yaw_kp", f.yaw_kp);
-  f.yaw_kd = Parser::number(v, "gains.yaw_kd", f.yaw_kd);
-  f.yaw = Parser::str(v, "yaw", f.yaw);
-  f.yaw_damping = Parser::number(v, "yaw_damping", f.yaw_damping);
-  if (sc.model.type == "pvtol") {
-    for (const char* k : {"target.z", "target.yaw", "gains.yaw_kp", "gains.yaw_kd", "yaw", "yaw_damping"})
-      if (v.count(k))
-        P.fail(v.at(k), std::string("controller.") + k,
-               "applies to the 6DOF models only (model.type vtol6 or symmetric-vtol)");
-    if (!(sc.model.epsilon > 0)) {
-      const YAML::Node eps = root["model"]["epsilon"];
-      P.fail(eps.IsDefined() ? eps : n["type"], "model.epsilon",
-             "feedback linearisation of the PVTOL needs epsilon > 0 (at epsilon = 0 its decoupling "
-             "matrix is singular; a dynamic extension would be needed)");
-    }
-  } else if (sc.model.rigid_body && sc.model.rigid_body->eccentricity == 0.0) {
-    const YAML::Node l = root["model"]["eccentricity"];
-    P.fail(l.IsDefined() ? l : n["type"], "model.eccentricity",
-           "feedback linearisation needs eccentricity != 0 (with E = 0 the torques do not reach x'' "
-           "and the decoupling matrix (2.32) is singular; a dynamic extension would be needed)");
-  } else if (f.yaw == "damp" && v.count("target.yaw")) {
-    P.fail(v.at("target.yaw"), "controller.target.yaw", "yaw is not an output with yaw: damp");
-  }
-  sc.controller.feedback_linearisation = f;
-}
-
-/// controller.type cascade: the keys of the 6DOF cascade (Chapter 5) are refused for the PVTOL,
-/// the PVTOL-only ones for the 6DOF model; the 6DOF vertical bound b0 defaults to g/2.
-void parse_cascade_keys(const Parser& P, const YAML::Node& n, const std::map<std::string, YAML::Node>& v,
-                        Scenario& sc) {
-  static const char* const six_only[] = {
-      "attitude_error", "yaw_damping", "reference.type", "reference.position.x", "reference.position.y",
-      "reference.position.z", "reference.to.x", "reference.to.y", "reference.to.z", "reference.time",
-      "reference.centre.x", "reference.centre.y", "reference.centre.z", "reference.radius",
-      "reference.rate", "reference.phase", "reference.climb"};
-  if (!is_rigid_body_model(sc.model.type)) {
-    for (const char* k : six_only)
-      if (v.count(k))
-        P.fail(v.at(k), std::string("controller.") + k,
-               "applies to the 6DOF cascade only (model.type symmetric-vtol)");
-    return;
-  }
-  if (v.count("epsilon"))
-    P.fail(v.at("epsilon"), "controller.epsilon",
-           "applies to the PVTOL only (the 6DOF control point is c = Ixx/(m l) of the model)");
-  if (Parser::str(v, "deflection", "thesis") == "thesis-raw")
-    P.fail(v.at("deflection"), "controller.deflection",
-           "thesis-raw is the 2D law (4.45); the 3D h2 is continuous: expected one of: thesis, none");
-  ControllerConfig::Cascade6 c;
-  c.attitude_error = Parser::str(v, "attitude_error", c.attitude_error);
-  c.yaw_damping = Parser::number(v, "yaw_damping", c.yaw_damping);
-  c.reference = Parser::str(v, "reference.type", c.reference);
-  const char* axes[] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) {
-    c.position[i] = Parser::number(v, std::string("reference.position.") + axes[i], 0.0);
-    c.to[i] = Parser::number(v, std::string("reference.to.") + axes[i], 0.0);
-    c.centre[i] = Parser::number(v, std::string("reference.centre.") + axes[i], 0.0);
-  }
-  c.time = Parser::number(v, "reference.time", c.time);
-  c.radius = Parser::number(v, "reference.radius", c.radius);
-  c.rate = Parser::number(v, "reference.rate", c.rate);
-  c.phase = Parser::number(v, "reference.phase", c.phase);
-  c.climb = Parser::number(v, "reference.climb", c.climb);
-  const std::map<std::string, std::vector<std::string>> only = {
-      {"constant", {"reference.to.x", "reference.to.y", "reference.to.z", "reference.time", "reference.centre.x",
-                    "reference.centre.y", "reference.centre.z", "reference.radius", "reference.rate",
-                    "reference.phase", "reference.climb"}},
-      {"step", {"reference.centre.x", "reference.centre.y", "reference.centre.z", "reference.radius",
-                "reference.rate", "reference.phase", "reference.climb"}},
-      {"helix", {"reference.position.x", "reference.position.y", "reference.position.z", "reference.to.x",
-                 "reference.to.y", "reference.to.z", "reference.time"}}};
-  for (const auto& k : only.at(c.reference))
-    if (v.count(k))
-      P.fail(v.at(k), "controller." + k, "does not apply to reference.type " + c.reference);
-  if (!v.count("b0")) sc.controller.b0 = 0.5 * sc.controller.gravity.value_or(sc.model.gravity);
-  (void)n;
-  sc.controller.cascade6 = c;
 }
 
 /// initial_state of vtol6 / symmetric-vtol: CG or control point, angles or quaternion.
@@ -576,27 +485,52 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
       if (aero.enabled()) sc.model.aero = std::make_shared<const AeroModelConfig>(std::move(aero));
     }
   }
-  {  // controller
+  {  // controller: the registered type's parameters for this model, defaults filled in
     auto [n, spec] = typed_section("controller");
     if (!spec->applies_to(sc.model.type))
       P.fail(n["type"], "controller.type",
              "controller \"" + spec->name + "\" is not available for model \"" + sc.model.type +
                  "\"; expected one of: " + Parser::join(component_names("controller", sc.model.type)));
-    const auto v = P.validate(n, "controller", *spec, {"type"});
+    const auto v = P.validate(n, "controller", *spec, {"type"}, sc.model.type);
     auto& c = sc.controller;
     c.type = spec->name;
-    if (spec->name == "feedback-linearisation") parse_feedback_linearisation(P, n, v, root, sc);
-    assign_numbers(sc, "controller", v);
-    c.thrust_law = Parser::str(v, "thrust_law", c.thrust_law);
-    c.virtual_control = Parser::str(v, "virtual_control", c.virtual_control);
-    c.saturation = Parser::str(v, "saturation", c.saturation);
-    c.repulsion = Parser::str(v, "repulsion", c.repulsion);
-    c.deflection = Parser::str(v, "deflection", c.deflection);
-    if (c.type == "cascade") parse_cascade_keys(P, n, v, sc);
-    const double g = c.gravity.value_or(sc.model.gravity);
-    if (c.type == "cascade" && !(c.b0 < g))
-      P.fail(v.count("b0") ? v.at("b0") : n, "controller.b0",
-             "expected a number < g = " + std::to_string(g) + " (0 < b0 < g keeps a_d off the singular point)");
+    std::vector<std::string> given;
+    for (const ParamSpec& p : spec->params) {
+      if (!p.applies_to(sc.model.type)) continue;
+      ParamValue pv;
+      pv.kind = p.kind;
+      const auto it = v.find(p.key);
+      if (it != v.end()) given.push_back(p.key);
+      switch (p.kind) {
+        case ParamKind::number:
+        case ParamKind::integer:
+          if (it != v.end()) pv.number = it->second.as<double>();
+          else if (p.default_text == "model.epsilon") pv.number = sc.model.epsilon, pv.inherits = p.default_text;
+          else if (p.default_text == "model.gravity") pv.number = sc.model.gravity, pv.inherits = p.default_text;
+          else {  // a default the entry derives in finalize (e.g. "g/2") is NaN until then
+            char* end = nullptr;
+            pv.number = std::strtod(p.default_text.c_str(), &end);
+            if (end == p.default_text.c_str() || *end != '\0') pv.number = std::nan("");
+          }
+          break;
+        case ParamKind::boolean:
+          pv.flag = it != v.end() ? it->second.as<bool>() : p.default_text == "true";
+          break;
+        case ParamKind::choice:
+        case ParamKind::text:
+          pv.text = it != v.end() ? it->second.Scalar() : (p.default_text == "\"\"" ? "" : p.default_text);
+          break;
+      }
+      c.values[p.key] = pv;
+    }
+    if (const ControllerEntry* e = find_controller(c.type); e && e->finalize)
+      e->finalize(sc, given, [&](const std::string& key, const std::string& message) {
+        if (key.rfind("model.", 0) == 0) {  // a model key the controller needs otherwise
+          const YAML::Node m = root["model"][key.substr(6)];
+          P.fail(m.IsDefined() ? m : n["type"], key, message);
+        }
+        P.fail(v.count(key) ? v.at(key) : n, "controller." + key, message);
+      });
   }
   if (is_rigid_body_model(sc.model.type)) {  // initial state of a 6DOF model
     sc.initial_state.rigid_body = parse_rigid_body_initial_state(P, root["initial_state"], sc.model.type);
@@ -649,13 +583,39 @@ Scenario load_scenario_node(YAML::Node root, const std::string& source,
   return parse(root, source, overrides);
 }
 
+/// A numeric parameter of some registered controller ("controller.gains.c11"), if `key` is one.
+const ParamSpec* any_controller_number(const std::string& key) {
+  if (key.rfind("controller.", 0) != 0) return nullptr;
+  const std::string rest = key.substr(std::string("controller.").size());
+  for (const ControllerEntry& e : controller_registry())
+    for (const ParamSpec& p : e.params)
+      if (p.key == rest && (p.kind == ParamKind::number || p.kind == ParamKind::integer)) return &p;
+  return nullptr;
+}
+
 bool is_numeric_scenario_key(const std::string& key) {
+  if (any_controller_number(key)) return true;
   for (const auto& k : numeric_keys())
     if (key == k.key) return true;
   return false;
 }
 
 std::string set_scenario_number(Scenario& s, const std::string& key, double value) {
+  if (key.rfind("controller.", 0) == 0) {  // the controller's own parameters (registry)
+    const std::string rest = key.substr(std::string("controller.").size());
+    const ParamSpec* p = spec_of(key, s.model.type, s.controller.type);
+    if (!p || !s.controller.has(rest) || (p->kind != ParamKind::number && p->kind != ParamKind::integer))
+      return "not a numeric parameter of controller " + s.controller.type + " on model " + s.model.type;
+    if (!std::isfinite(value)) return "sampled value is not finite";
+    const bool below = p->min_exclusive ? !(value > p->min) : !(value >= p->min);
+    if (below || value > p->max) {
+      std::ostringstream o;
+      o << "sampled value " << value << " is outside the range of " << key;
+      return o.str();
+    }
+    s.controller.set_number(rest, value);
+    return {};
+  }
   const NumericKey* entry = nullptr;
   for (const auto& k : numeric_keys())
     if (key == k.key) entry = &k;
@@ -707,7 +667,25 @@ std::string set_scenario_number(Scenario& s, const std::string& key, double valu
     if (cp_key) s.initial_state.coordinates = Coordinates::control_point;
   }
   entry->set(s, value);
+  for (auto& [k, v] : s.controller.values)  // controller defaults that follow the model
+    if (v.inherits == key) v.number = value;
   return {};
+}
+
+double ControllerConfig::number(const std::string& key) const {
+  const auto it = values.find(key);
+  if (it == values.end()) throw std::out_of_range("controller " + type + " has no parameter " + key);
+  return it->second.number;
+}
+const std::string& ControllerConfig::text(const std::string& key) const {
+  const auto it = values.find(key);
+  if (it == values.end()) throw std::out_of_range("controller " + type + " has no parameter " + key);
+  return it->second.text;
+}
+bool ControllerConfig::flag(const std::string& key) const {
+  const auto it = values.find(key);
+  if (it == values.end()) throw std::out_of_range("controller " + type + " has no parameter " + key);
+  return it->second.flag;
 }
 
 Override parse_override(const std::string& argument) {

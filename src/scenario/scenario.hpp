@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "registry/parameters.hpp"
 #include "scenario/config_error.hpp"
 #include "vtolkit/sim/simulate.hpp"
 
@@ -33,39 +35,33 @@ struct ModelConfig {
   std::shared_ptr<const AeroModelConfig> aero;     ///< model.aero of the 6DOF models (null: none)
 };
 
+/// One validated controller parameter (kind as its ParamSpec declares).
+struct ParamValue {
+  ParamKind kind = ParamKind::number;
+  double number = 0;   ///< number, integer
+  std::string text;    ///< choice, text
+  bool flag = false;   ///< boolean
+  std::string inherits;  ///< "model.epsilon" / "model.gravity": a default that follows that model key
+};
+
+/// The controller section: its registered type and every parameter that type declares for the
+/// scenario's model, defaults filled in (keys are the dotted keys of the registry, "gains.c11").
 struct ControllerConfig {
   std::string type = "cascade";
-  std::string thrust_law = "modified-nonnegative";
-  double weight_ratio = 1.0;
-  std::string virtual_control = "plain";
-  double b0 = 0.5;                  ///< saturated (4.14)
-  std::string saturation = "tanh";
-  double c0 = 0.8, D1 = 100, D2 = 20, K = 50;  ///< dynamic (4.18)-(4.23), (4.44)-(4.45)
-  std::string repulsion = "thesis", deflection = "thesis";
-  double c11 = 1, c12 = 2, c21 = 1, c22 = 2, d1 = 1, d2 = 2;
-  std::optional<double> epsilon;  ///< default: the model's
-  std::optional<double> gravity;  ///< default: the model's
-  struct FeedbackLinearisation {
-    std::array<double, 3> target{};  ///< set-point of (x, y, z) [m] (PVTOL: x, y)
-    double target_yaw = 0.0;         ///< [rad]
-    double kp = 1.0, kd = 2.0, yaw_kp = 1.0, yaw_kd = 2.0;
-    std::string yaw = "linearise";   ///< "linearise" | "damp"
-    double yaw_damping = 0.0;        ///< k of tau_z = -k wz [N m s]
-  };
-  std::optional<FeedbackLinearisation> feedback_linearisation;  ///< type feedback-linearisation
-  /// The 6DOF cascade of Chapter 5 (controller.type cascade on model.type symmetric-vtol); the
-  /// shared keys above (thrust_law, virtual_control, gains, ...) apply to it too.
-  struct Cascade6 {
-    std::string attitude_error = "sphere";  ///< "angles" | "sphere"
-    double yaw_damping = 0.02;              ///< k of tau_z = -k wz [N m s]
-    std::string reference = "constant";     ///< "constant" | "step" | "helix"
-    std::array<double, 3> position{};       ///< constant value / the step's value before `time` [m]
-    std::array<double, 3> to{};             ///< the step's value from `time` on [m]
-    double time = 1.0;                      ///< step time [s]
-    std::array<double, 3> centre{};         ///< helix centre [m]
-    double radius = 1.0, rate = 0.5, phase = 0.0, climb = 0.0;  ///< helix [m], [rad/s], [rad], [m/s]
-  };
-  std::optional<Cascade6> cascade6;
+  std::map<std::string, ParamValue> values;
+
+  bool has(const std::string& key) const { return values.count(key) != 0; }
+  /// The value of `key` (throws std::out_of_range naming the key if the type has no such key).
+  double number(const std::string& key) const;
+  const std::string& text(const std::string& key) const;
+  bool flag(const std::string& key) const;
+  void set_number(const std::string& key, double v) {
+    ParamValue& p = values[key];
+    if (p.kind != ParamKind::integer) p.kind = ParamKind::number;
+    p.number = v;
+    p.inherits.clear();
+  }
+  void set_text(const std::string& key, const std::string& v) { values[key].kind = ParamKind::choice, values[key].text = v; }
 };
 
 enum class Coordinates { control_point, centre_of_gravity };

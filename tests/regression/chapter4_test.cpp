@@ -29,7 +29,7 @@
 #include "campaign/campaign.hpp"
 #include "registry/registry.hpp"
 #include "scenario/scenario.hpp"
-#include "vtolkit/sim/pvtol_closed_loop.hpp"
+#include "vtolkit/sim/closed_loop.hpp"
 
 namespace {
 

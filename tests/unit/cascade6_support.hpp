@@ -8,7 +8,7 @@
 #include "test_support.hpp"
 #include "vtolkit/control/cascade6_controller.hpp"
 #include "vtolkit/control/dynamic_virtual_control6.hpp"
-#include "vtolkit/sim/vtol6_cascade_closed_loop.hpp"
+#include "vtolkit/sim/closed_loop.hpp"
 
 namespace vtolkit::test {
 
@@ -29,7 +29,7 @@ struct Vehicle6 {
 template <class VC, class Att>
 using Controller6 = Cascade6Controller<double, VC, AnyThrustLaw<double>, Att>;
 template <class VC, class Att>
-using Loop6 = Vtol6CascadeClosedLoop<Controller6<VC, Att>>;
+using Loop6 = Vtol6ClosedLoop<Controller6<VC, Att>>;
 
 /// The three virtual controls: plain, saturated (tanh, b0), added dynamics (thesis constants).
 /// `deflect` = false gives the purely radial added dynamics (comparable with the PVTOL's

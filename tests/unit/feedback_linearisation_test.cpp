@@ -23,9 +23,9 @@
 #include "test_support.hpp"
 #include "vtol6_support.hpp"
 #include "vtolkit/control/feedback_linearisation.hpp"
-#include "vtolkit/sim/pvtol_closed_loop.hpp"
+#include "vtolkit/sim/closed_loop.hpp"
 #include "vtolkit/sim/simulate.hpp"
-#include "vtolkit/sim/vtol6_closed_loop.hpp"
+#include "vtolkit/sim/closed_loop.hpp"
 
 namespace {
 using namespace vtolkit;

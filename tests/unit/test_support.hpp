@@ -23,7 +23,7 @@
 #include "vtolkit/control/sampled_controller.hpp"
 #include "vtolkit/models/control_point.hpp"
 #include "vtolkit/models/pvtol.hpp"
-#include "vtolkit/sim/pvtol_closed_loop.hpp"
+#include "vtolkit/sim/closed_loop.hpp"
 #include "vtolkit/sim/simulate.hpp"
 
 // ---- AutoDiffScalar support -------------------------------------------------------------------

@@ -4,6 +4,8 @@
 
 #include <variant>
 
+#include <boost/mp11/algorithm.hpp>
+
 #include "vtolkit/control/thrust_law.hpp"
 #include "vtolkit/math/inline.hpp"
 
@@ -11,15 +13,12 @@ namespace vtolkit {
 
 template <class S>
 struct AnyThrustLaw {
-  static_assert(std::variant_size_v<std::variant<ConventionalThrustLaw<S>, ModifiedThrustLaw<S>,
-                                                 NonNegativeThrustLaw<S, ModifiedThrustLaw<S>>,
-                                                 WeightedThrustLaw<S>,
-                                                 NonNegativeThrustLaw<S, WeightedThrustLaw<S>>>> == 5);
   using Variant =
       std::variant<ConventionalThrustLaw<S>, ModifiedThrustLaw<S>,
                    NonNegativeThrustLaw<S, ModifiedThrustLaw<S>>, WeightedThrustLaw<S>,
                    NonNegativeThrustLaw<S, WeightedThrustLaw<S>>>;
   Variant law{ConventionalThrustLaw<S>{}};
+  static constexpr std::size_t law_count = std::variant_size_v<Variant>;
 
   VTOLKIT_ALWAYS_INLINE S value(const Vec2<S>& F, S c, S s) const noexcept {
     return dispatch([&](const auto& l) { return l.value(F, c, s); });
@@ -50,17 +49,14 @@ struct AnyThrustLaw {
   }
 
  private:
-  /// A switch on the alternative's index: unlike std::visit (a table of function pointers in
-  /// GCC 12) it inlines, which measured ~9% of a campaign's time.
+  /// A switch on the alternative's index generated for every alternative of Variant by
+  /// Boost.Mp11's mp_with_index (a switch for up to 16 alternatives): unlike std::visit (a table
+  /// of function pointers in GCC 12) it inlines, which measured ~9% of a campaign's time. A law
+  /// added to Variant is dispatched without editing this function.
   template <class F>
   VTOLKIT_ALWAYS_INLINE S dispatch(F&& f) const noexcept {
-    switch (law.index()) {
-      case 0: return f(*std::get_if<0>(&law));
-      case 1: return f(*std::get_if<1>(&law));
-      case 2: return f(*std::get_if<2>(&law));
-      case 3: return f(*std::get_if<3>(&law));
-      default: return f(*std::get_if<4>(&law));
-    }
+    return boost::mp11::mp_with_index<law_count>(law.index(),
+                                                 [&](auto i) -> S { return f(*std::get_if<i>(&law)); });
   }
 };
 

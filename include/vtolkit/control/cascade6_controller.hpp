@@ -60,6 +60,7 @@ struct Cascade6Output {
   Cascade6Diagnostics<S> diag;
   Memory memory_rate{};
   bool singular{false};
+  Vtol6Input<S> plant_input() const noexcept { return input; }
   bool finite() const noexcept {
     using std::isfinite;
     return isfinite(input.thrust) && isfinite(input.torque.x()) && isfinite(input.torque.y()) &&
@@ -83,6 +84,23 @@ struct Cascade6Controller {
   S offset() const noexcept { return control_point_offset(vehicle); }  // c = Ixx/(m l) (2.47)
 
   Memory initial_memory() const noexcept { return Memory{}; }
+
+  // ---- the Controller interface (sim/concepts.hpp) on the rigid-body plants ---------------------
+  Memory initial_memory(S /*t*/, const RigidBodyKinematics<S>&) const noexcept { return Memory{}; }
+  Output compute(S t, const RigidBodyKinematics<S>& k, const Memory& mem) const noexcept {
+    return evaluate<true>(k.state, k.R, mem, t);
+  }
+  Output compute_inputs(S t, const RigidBodyKinematics<S>& k, const Memory& mem) const noexcept {
+    return evaluate<false>(k.state, k.R, mem, t);
+  }
+  std::array<S, 3> switching(S t, const RigidBodyKinematics<S>& k, const Memory& mem) const noexcept {
+    return switching(k.state, k.R, mem, t);
+  }
+  /// The reference of the control point at time t, which the plant's metrics measure against.
+  PointReference<S> reference_point(S t) const noexcept {
+    const ReferenceJet<S> r = reference.jet(t);
+    return {r.p, r.v};
+  }
 
   /// The control law at time t for the CG state `s` with R = R(q) supplied.
   Output compute(const RigidBodyState<S>& s, const Mat3<S>& R, const Memory& mem, S t) const noexcept {

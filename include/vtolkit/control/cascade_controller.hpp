@@ -53,6 +53,10 @@ struct CascadeMemory {
     m.virtual_control = VirtualMemory::read(it + 1);
     return m;
   }
+  /// Euler step of every entry (the ControllerMemory rule; the sampled-data loop uses the one below).
+  CascadeMemory advanced(const CascadeMemory& rate, S dt) const noexcept {
+    return advanced(rate, dt, k2_ref + rate.k2_ref * dt);
+  }
   /// One sampled-data step: the k2 branch snaps to the k2 just used, the rest moves by Euler.
   CascadeMemory advanced(const CascadeMemory& rate, S dt, S k2_now) const noexcept {
     CascadeMemory m;
@@ -69,6 +73,11 @@ struct CascadeOutput {
   CascadeDiagnostics<S> diag;
   Memory memory_rate;
   bool singular{false};
+  PvtolInput<S> plant_input() const noexcept { return {u1, u2}; }
+  bool finite() const noexcept {
+    using std::isfinite;
+    return isfinite(u1) && isfinite(u2);
+  }
 };
 
 template <class S, class VirtualControl, class ThrustLaw>
@@ -94,6 +103,27 @@ struct CascadeController {
                                               Vec2<S>(p.sigma_x, p.sigma_y), vm);
     m.k2_ref = atan2(-a_d.x(), a_d.y() + gravity);
     return m;
+  }
+
+  // ---- the Controller interface (sim/concepts.hpp) on the PVTOL plant ----------------------------
+  /// Memory at t = 0 from the plant's kinematics (the control point with the controller's epsilon).
+  Memory initial_memory(S /*t*/, const PvtolKinematics<S>& k) const noexcept {
+    return initial_memory(to_control_point(k.cg, epsilon, k.c, k.s));
+  }
+  /// The law at a CG measurement (time-invariant: t is not used).
+  Output compute(S /*t*/, const PvtolKinematics<S>& k, const Memory& mem) const noexcept {
+    return evaluate<true>(to_control_point(k.cg, epsilon, k.c, k.s), mem, k.c, k.s);
+  }
+  Output compute_inputs(S /*t*/, const PvtolKinematics<S>& k, const Memory& mem) const noexcept {
+    return evaluate<false>(to_control_point(k.cg, epsilon, k.c, k.s), mem, k.c, k.s);
+  }
+  std::array<S, 3> switching(S /*t*/, const PvtolKinematics<S>& k, const Memory& mem) const noexcept {
+    return switching(to_control_point(k.cg, epsilon, k.c, k.s), mem);
+  }
+  /// Sampled-data rule: the k2 branch snaps to the k2 just used (section 3.3.2's "immediate past
+  /// value"), the virtual control's memory moves by Euler.
+  Memory advanced_memory(const Memory& mem, const Output& out, S dt) const noexcept {
+    return mem.advanced(out.memory_rate, dt, out.diag.k2);
   }
 
   /// The control law at the control point: returns u1 (physical), u2, diagnostics and the

@@ -111,6 +111,7 @@ struct Vtol6FeedbackOutput {
   Vtol6FeedbackDiagnostics<S> diag;
   NoMemory<S> memory_rate{};
   bool singular{false};
+  Vtol6Input<S> plant_input() const noexcept { return input; }
   bool finite() const noexcept {
     using std::isfinite;
     return isfinite(input.thrust) && isfinite(input.torque.x()) && isfinite(input.torque.y()) &&
@@ -136,6 +137,12 @@ struct Vtol6FeedbackLinearisation {
   S yaw_damping{0};                                  ///< k of tau_z = -k wz [N m s] (damp)
   S pitch_tolerance = default_pitch_tolerance<S>();
   double solve_tolerance = 1e-12;
+
+  // the Controller interface (sim/concepts.hpp) on the rigid-body plants
+  Memory initial_memory(S /*t*/, const RigidBodyKinematics<S>&) const noexcept { return {}; }
+  Output compute(S /*t*/, const RigidBodyKinematics<S>& k, const Memory&) const noexcept { return compute(k.state, k.R); }
+  /// The set-point at rest, which the plant's metrics measure against.
+  PointReference<S> reference_point(S /*t*/) const noexcept { return {target_position, Vec3<S>::Zero()}; }
 
   Output compute(const RigidBodyState<S>& s) const noexcept { return compute(s, rotation_matrix(s.attitude)); }
 
@@ -244,6 +251,11 @@ struct PvtolFeedbackOutput {
   PvtolFeedbackDiagnostics<S> diag;
   NoMemory<S> memory_rate{};
   bool singular{false};
+  PvtolInput<S> plant_input() const noexcept { return {u1, u2}; }
+  bool finite() const noexcept {
+    using std::isfinite;
+    return isfinite(u1) && isfinite(u2);
+  }
 };
 
 /// Feedback linearisation of the PVTOL's CG position (x, y) with eps != 0 (static law; see the
@@ -262,6 +274,14 @@ struct PvtolFeedbackLinearisation {
   S min_epsilon = S(1e-12);
 
   Memory initial_memory(const ControlPointState<S>&) const noexcept { return {}; }
+
+  // the Controller interface (sim/concepts.hpp) on the PVTOL plant
+  Memory initial_memory(S /*t*/, const PvtolKinematics<S>&) const noexcept { return {}; }
+  Output compute(S /*t*/, const PvtolKinematics<S>& k, const Memory&) const noexcept {
+    return compute_cg(k.cg, k.c, k.s);
+  }
+  /// The set-point at rest, which the plant's metrics measure against.
+  PlanarReference<S> reference_point(S /*t*/) const noexcept { return {target.x(), target.y(), S(0), S(0)}; }
 
   Output compute(const PvtolState<S>& cg, const Memory&) const noexcept {
     using std::cos;

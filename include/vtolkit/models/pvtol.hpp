@@ -32,6 +32,28 @@ struct PvtolInput {
   S u1{0}, u2{0};
 };
 
+/// The state with the shared subexpressions every consumer of it needs: c = cos(theta),
+/// s = sin(theta). The closed loop computes it once per right-hand side for the controller, the
+/// plant and the metrics.
+template <class S>
+struct PvtolKinematics {
+  PvtolState<S> cg;
+  S c{1}, s{0};
+};
+template <class S>
+PvtolKinematics<S> pvtol_kinematics(const PvtolState<S>& x) noexcept {
+  using std::cos;
+  using std::sin;
+  return {x, S(cos(x.theta)), S(sin(x.theta))};
+}
+
+/// A point reference in the vertical plane (position and velocity [m], [m/s]): what the plant's
+/// metrics measure the vehicle against. The PVTOL cascade regulates to the origin (all zero).
+template <class S>
+struct PlanarReference {
+  S x{0}, y{0}, vx{0}, vy{0};
+};
+
 template <class S>
 struct Pvtol {
   using Scalar = S;

@@ -77,6 +77,26 @@ struct RigidBodyState {
   }
 };
 
+/// The state with its rotation matrix R(q), computed once per right-hand side for the controller,
+/// the plant and the metrics.
+template <class S>
+struct RigidBodyKinematics {
+  RigidBodyState<S> state;
+  Mat3<S> R = Mat3<S>::Identity();
+};
+template <class S>
+RigidBodyKinematics<S> rigid_body_kinematics(const RigidBodyState<S>& x) noexcept {
+  return {x, rotation_matrix(x.attitude)};
+}
+
+/// A point reference in space (position and velocity, inertial frame [m], [m/s]): what the plant's
+/// metrics measure the vehicle against.
+template <class S>
+struct PointReference {
+  Vec3<S> p = Vec3<S>::Zero();
+  Vec3<S> v = Vec3<S>::Zero();
+};
+
 /// The same with the attitude as the angle set of (2.27): the state X of (2.30) as printed.
 template <class S>
 struct EulerRigidBodyState {

@@ -1,30 +1,36 @@
-// Run metrics: the cost integrals of Table 3.1 (taken from the integrated cost states, so they
-// carry the integrator's error control) and features read off the samples and accepted steps.
+// Run metrics, computed the same way for every controller on a plant: the integrated metrics of
+// the plant (plants.hpp, integrated with the state so that they carry the integrator's error
+// control) and features read off the plant's samples (PlantSample) at the output samples and the
+// accepted steps. docs/metrics.md defines each metric with its unit per plant.
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
 
+#include "vtolkit/sim/plants.hpp"
+
 namespace vtolkit {
 
+/// The features every plant's metrics are made of (the registry names them per plant).
 struct RunMetrics {
-  double cost_mu = 0;      ///< int |mu| dt                        (Table 3.1, row 1)
-  double cost_u1 = 0;      ///< int (|u1| - g) dt                   (Table 3.1, row 2; g = 1 there)
-  double cost_u2 = 0;      ///< int |u2| dt                         (Table 3.1, row 3)
-  double cost_total = 0;   ///< int (|mu| + |u1| - g + |u2|) dt      (Table 3.1, row 4)
-  double peak_mu = 0;      ///< max |mu|
-  double peak_u1 = 0;      ///< max u1
-  double min_u1 = std::numeric_limits<double>::infinity();  ///< min u1
-  double peak_abs_u2 = 0;  ///< max |u2|
-  double peak_psi = 0;     ///< max |psi|
-  double initial_u1 = 0;   ///< u1 at t = 0
-  double final_mu = 0;     ///< |mu| at the end
-  double final_theta = 0;  ///< theta at the end [rad]
-  double turns = 0;        ///< (theta_end - theta_0) / 2 pi: net roll rotation in turns
-  std::optional<double> settle_time;  ///< time |mu| last fell below the tolerance, linearly
-                                      ///< interpolated between samples (none: not settled)
+  static constexpr int max_costs = 8;
+  std::array<double, max_costs> costs{};  ///< the plant's integrated metrics, in its cost_rates order
+  int cost_count = 0;
+  double peak_mu = 0;         ///< max error at the control point
+  double final_mu = 0;        ///< error at the control point at the end
+  double peak_error_cg = 0;   ///< max error at the CG
+  double final_error_cg = 0;  ///< error at the CG at the end
+  double peak_u1 = 0;         ///< max primary thrust per unit mass
+  double min_u1 = std::numeric_limits<double>::infinity();
+  double initial_u1 = 0;      ///< at t = 0
+  double peak_abs_u2 = 0;     ///< max |u2| (PlantSample::u2)
+  double final_angle = 0;     ///< PVTOL roll / rigid-body tilt at the end [rad]
+  double turns = 0;           ///< (angle_end - angle_0) / 2 pi (PVTOL: net roll rotation in turns)
+  std::optional<double> settle_time;  ///< time the control-point error last fell below the
+                                      ///< tolerance, interpolated between samples (none: not settled)
   double settle_tolerance = 0.05;
 };
 
@@ -34,22 +40,22 @@ class MetricsAccumulator {
   explicit MetricsAccumulator(double settle_tolerance) { m_.settle_tolerance = settle_tolerance; }
 
   /// A point on the trajectory (sample or accepted step).
-  void point(double mu, double u1, double u2, double psi) noexcept {
-    m_.peak_mu = std::max(m_.peak_mu, mu);
-    m_.peak_u1 = std::max(m_.peak_u1, u1);
-    m_.min_u1 = std::min(m_.min_u1, u1);
-    m_.peak_abs_u2 = std::max(m_.peak_abs_u2, std::abs(u2));
-    m_.peak_psi = std::max(m_.peak_psi, psi);
+  void point(const PlantSample& p) noexcept {
+    m_.peak_mu = std::max(m_.peak_mu, p.mu);
+    m_.peak_error_cg = std::max(m_.peak_error_cg, p.error_cg);
+    m_.peak_u1 = std::max(m_.peak_u1, p.u1);
+    m_.min_u1 = std::min(m_.min_u1, p.u1);
+    m_.peak_abs_u2 = std::max(m_.peak_abs_u2, std::abs(p.u2));
   }
   /// A sample on the output grid (in time order).
-  void sample(double t, double mu, double u1, double u2, double psi, double theta) noexcept {
+  void sample(double t, const PlantSample& p) noexcept {
     if (first_) {
-      m_.initial_u1 = u1;
-      theta0_ = theta;
+      m_.initial_u1 = p.u1;
+      angle0_ = p.angle;
       first_ = false;
     }
-    point(mu, u1, u2, psi);
-    const double tol = m_.settle_tolerance;
+    point(p);
+    const double tol = m_.settle_tolerance, mu = p.mu;
     if (!first_sample_ && prev_mu_ >= tol && mu < tol)  // entering: interpolate the crossing
       last_outside_ = prev_t_ + (t - prev_t_) * (prev_mu_ - tol) / (prev_mu_ - mu);
     if (mu >= tol) {
@@ -60,19 +66,17 @@ class MetricsAccumulator {
     prev_mu_ = mu;
     first_sample_ = false;
     m_.final_mu = mu;
-    m_.final_theta = theta;
-    t_last_ = t;
+    m_.final_error_cg = p.error_cg;
+    m_.final_angle = p.angle;
   }
-  RunMetrics finish(double cost_mu, double cost_u1, double cost_u2, bool completed) const noexcept {
+  /// The metrics, with the integrated costs `costs[0..n)` from the end state.
+  RunMetrics finish(const double* costs, int n, bool completed) const noexcept {
     RunMetrics m = m_;
-    m.cost_mu = cost_mu;
-    m.cost_u1 = cost_u1;
-    m.cost_u2 = cost_u2;
-    m.cost_total = cost_mu + cost_u1 + cost_u2;
-    m.turns = (m.final_theta - theta0_) / 6.283185307179586476925286766559;
+    m.cost_count = std::min(n, RunMetrics::max_costs);
+    for (int i = 0; i < m.cost_count; ++i) m.costs[i] = costs[i];
+    m.turns = (m.final_angle - angle0_) / 6.283185307179586476925286766559;
     // settled only if the run completed and the last sample is inside the tolerance
-    if (completed && m.final_mu < m.settle_tolerance)
-      m.settle_time = any_outside_ ? last_outside_ : 0.0;
+    if (completed && m.final_mu < m.settle_tolerance) m.settle_time = any_outside_ ? last_outside_ : 0.0;
     return m;
   }
 
@@ -80,7 +84,7 @@ class MetricsAccumulator {
   RunMetrics m_;
   bool first_ = true, any_outside_ = false;
   bool first_sample_ = true;
-  double theta0_ = 0, last_outside_ = 0, t_last_ = 0, prev_t_ = 0, prev_mu_ = 0;
+  double angle0_ = 0, last_outside_ = 0, prev_t_ = 0, prev_mu_ = 0;
 };
 
 }  // namespace vtolkit

@@ -11,10 +11,10 @@
 // threshold), `singular` (the controller's inversion is singular at an accepted state) or
 // `max_steps`. Rejected trial points never decide a status.
 //
-// A Loop provides: State (std::array<double, N>), operator()(x, dx, t), control(x) -> Output with
-// `singular`, `memory_rate` and either u1/u2 (checked for finiteness: PvtolClosedLoop) or finite()
-// (Vtol6ClosedLoop), memory(x) / memory_offset, held_derivative(x, dx, {u1, u2} or Output) for the
-// sampled-data mode, and switching(x) (possibly an empty array).
+// A Loop is a ClosedLoopSystem (concepts.hpp; closed_loop.hpp builds one from any plant x
+// controller): the right-hand side, control(t, x) with `singular` and finite(), the memory rule of
+// one controller sample, held_derivative(t, x, dx, out) for the sampled-data mode, and
+// switching(t, x) (possibly an empty array).
 //
 // Events (dopri5, continuous control): the control laws switch where a part's switching function
 // changes sign (the non-negative clamp, the added-dynamics force of Chapter 4). After each accepted
@@ -30,6 +30,8 @@
 #include <string>
 
 #include <boost/numeric/odeint.hpp>
+
+#include "vtolkit/sim/concepts.hpp"
 
 namespace vtolkit {
 
@@ -101,46 +103,27 @@ struct CountingSystem {
     ++*count;
     (*loop)(x, dx, t);
   }
-  auto switching(const typename Loop::State& x) const noexcept { return loop->switching(x); }
+  auto switching(double t, const typename Loop::State& x) const noexcept { return loop->switching(t, x); }
 };
 
-/// Switching functions of a system (an empty array when it has none).
+/// Switching functions of a system at (t, x) (an empty array when it has none).
 template <class System, class State>
-auto switching_of(const System& sys, const State& x) noexcept {
-  if constexpr (requires { sys.switching(x); }) return sys.switching(x);
+auto switching_of(const System& sys, double t, const State& x) noexcept {
+  if constexpr (requires { sys.switching(t, x); }) return sys.switching(t, x);
   else return std::array<double, 0>{};
 }
 
-/// Whether a controller output is usable: finite inputs. A loop's Output may say so itself
-/// (`finite()`, for the 6DOF loops); otherwise its u1 and u2 are checked (the PVTOL loops).
-template <class Output>
-bool output_finite(const Output& out) noexcept {
-  if constexpr (requires { out.finite(); }) return out.finite();
-  else return std::isfinite(out.u1) && std::isfinite(out.u2);
-}
-
-/// Right-hand side with the inputs of `held` held (sampled-data mode). A loop either takes the
-/// whole output (`held_derivative(x, dx, out)`) or, as the PVTOL loops do, its u1 and u2.
+/// Right-hand side with the inputs of `held` held (sampled-data mode).
 template <class Loop>
 struct HeldSystem {
   const Loop* loop;
   std::size_t* count;
   const typename Loop::Output* held;
-  void operator()(const typename Loop::State& x, typename Loop::State& dx, double) const {
+  void operator()(const typename Loop::State& x, typename Loop::State& dx, double t) const {
     ++*count;
-    if constexpr (requires { loop->held_derivative(x, dx, *held); }) loop->held_derivative(x, dx, *held);
-    else loop->held_derivative(x, dx, {held->u1, held->u2});
+    loop->held_derivative(t, x, dx, *held);
   }
 };
-
-/// The controller memory after one sample (SampledController rules): with the k2 branch snapped
-/// to the k2 just used for the cascade, by Euler otherwise.
-template <class Memory, class Output>
-Memory advanced_memory(const Memory& m, const Output& out, double dt) noexcept {
-  if constexpr (requires { m.advanced(out.memory_rate, dt, out.diag.k2); })
-    return m.advanced(out.memory_rate, dt, out.diag.k2);
-  else return m.advanced(out.memory_rate, dt);
-}
 
 /// Integrate `sys` from (x, t0) to t1, calling on_sample(t, x) at every sample time in (t0, t1]
 /// (and on_step(t, x) at each accepted step). Returns false on failure, with report filled.
@@ -163,9 +146,9 @@ bool integrate_segment(System sys, State& x, double t0, double t1, const Simulat
     const double span = t1 - t0;
     stepper.initialize(x, t0, std::min(o.initial_step, span));
     State xs, xa;
-    constexpr bool has_events = requires(const System& q, const State& y) { q.switching(y); };
-    using Switches = decltype(switching_of(sys, x));
-    Switches sw_a = switching_of(sys, x);
+    constexpr bool has_events = requires(const System& q, const State& y) { q.switching(0.0, y); };
+    using Switches = decltype(switching_of(sys, t0, x));
+    Switches sw_a = switching_of(sys, t0, x);
     double last_dt = std::min(o.initial_step, span);
     while (stepper.current_time() < t1 * (1 - 1e-15) - 1e-300) {
       if (rep.steps >= o.max_steps) {
@@ -195,7 +178,7 @@ bool integrate_segment(System sys, State& x, double t0, double t1, const Simulat
       }
       if constexpr (has_events) {
         if (o.locate_events && rep.events < o.max_events) {
-          const Switches sw_b = switching_of(sys, xc);
+          const Switches sw_b = switching_of(sys, tc, xc);
           // earliest sign change of any switching function, located on the dense output
           double t_event = tc;
           bool found = false;
@@ -206,7 +189,7 @@ bool integrate_segment(System sys, State& x, double t0, double t1, const Simulat
             for (int it = 0; it < 60 && hi - lo > 1e-13 * (1 + std::abs(hi)); ++it) {
               const double mid = 0.5 * (lo + hi);
               stepper.calc_state(mid, xs);
-              if ((switching_of(sys, xs)[i] > 0) == lo_positive) lo = mid;
+              if ((switching_of(sys, mid, xs)[i] > 0) == lo_positive) lo = mid;
               else hi = mid;
             }
             if (hi < t_event) t_event = hi;
@@ -238,7 +221,7 @@ bool integrate_segment(System sys, State& x, double t0, double t1, const Simulat
             ++rep.events;
             on_step(t_event, xe);
             stepper.initialize(xe, t_event, std::max(last_dt, 1e-9));
-            sw_a = switching_of(sys, xe);
+            sw_a = switching_of(sys, t_event, xe);
             continue;
           }
           sw_a = sw_b;
@@ -286,7 +269,7 @@ bool integrate_segment(System sys, State& x, double t0, double t1, const Simulat
 ///   on_sample(t, x, out)  at every sample time, with the controller output in force at t
 ///   on_step(t, x, out)    at every accepted step (peaks between samples)
 /// Returns the report; x0 holds the final (or failure) state.
-template <class Loop, class OnSample, class OnStep>
+template <ClosedLoopSystem Loop, class OnSample, class OnStep>
 SimulationReport simulate(const Loop& loop, typename Loop::State& x, const SimulationOptions& o,
                           OnSample&& on_sample, OnStep&& on_step) {
   using State = typename Loop::State;
@@ -309,24 +292,24 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
         r.t_end = t;
         return false;
       }
-      const Output& out = last = loop.control(xc);
+      const Output& out = last = loop.control(t, xc);
       if (out.singular) {
         r.status = RunStatus::singular;
         r.t_end = t;
         return false;
       }
-      if (!detail::output_finite(out)) {
+      if (!out.finite()) {
         r.status = RunStatus::diverged;
         r.t_end = t;
         return false;
       }
       return true;
     };
-    auto sample = [&](double t, const State& xs) { on_sample(t, xs, loop.control(xs)); };
+    auto sample = [&](double t, const State& xs) { on_sample(t, xs, loop.control(t, xs)); };
     auto step = [&](double t, const State& xs) { on_step(t, xs, last); };  // after check(t, xs)
     {
-      const Output out0 = loop.control(x);
-      if (out0.singular || !detail::output_finite(out0)) {
+      const Output out0 = loop.control(0.0, x);
+      if (out0.singular || !out0.finite()) {
         rep.status = out0.singular ? RunStatus::singular : RunStatus::diverged;
         return rep;
       }
@@ -356,8 +339,8 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
   bool first = true;
   while (true) {
     const double tk = std::min(static_cast<double>(k) * dt_c, o.duration);
-    held = loop.control(x);
-    if (held.singular || !detail::output_finite(held)) {
+    held = loop.control(tk, x);
+    if (held.singular || !held.finite()) {
       rep.status = held.singular ? RunStatus::singular : RunStatus::diverged;
       rep.t_end = tk;
       return rep;
@@ -369,7 +352,7 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
     }
     if (tk >= o.duration) break;
     // advance the controller memory by one sample (SampledController rules)
-    const auto mem = detail::advanced_memory(Loop::memory(x), held, dt_c);
+    const auto mem = loop.advanced_memory(Loop::memory(x), held, dt_c);
     mem.write(x.begin() + Loop::memory_offset);
     const double tk1 = std::min(static_cast<double>(k + 1) * dt_c, o.duration);
     detail::HeldSystem<Loop> sys{&loop, &rep.rhs_evaluations, &held};

@@ -1,0 +1,397 @@
+// Registration of the cascade (Chapters 3-5): the PVTOL cascade of Chapters 3-4 and the 6DOF
+// cascade of Chapter 5 on the symmetric vehicle, the same pipeline (virtual control -> inversion
+// -> thrust law -> attitude backstepping) with the same keys. The virtual control (and in 6DOF the
+// attitude error) is dispatched statically once per run, over type lists (Boost.Mp11), so the
+// closed loop's right-hand side has no per-stage dispatch for it; only the thrust law is a runtime
+// variant (AnyThrustLaw).
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <type_traits>
+
+#include <boost/mp11/algorithm.hpp>
+#include <boost/mp11/list.hpp>
+
+#include "registry/registry.hpp"
+#include "registry/run_loop.hpp"
+#include "vtolkit/control/any_thrust_law.hpp"
+#include "vtolkit/control/any_virtual_control.hpp"
+#include "vtolkit/control/cascade6_controller.hpp"
+#include "vtolkit/control/cascade_controller.hpp"
+#include "vtolkit/control/dynamic_virtual_control6.hpp"
+
+namespace vtolkit::app {
+namespace {
+
+namespace mp = boost::mp11;
+
+/// The scalar of a part template (PlainVirtualControl<float> -> float).
+template <class P>
+struct scalar_of;
+template <template <class> class X, class T>
+struct scalar_of<X<T>> {
+  using type = T;
+};
+template <class P>
+using scalar_of_t = typename scalar_of<P>::type;
+using namespace param;
+const std::vector<std::string> k6dof = {"symmetric-vtol"};
+const std::vector<std::string> k2d = {"pvtol"};
+
+template <class T>
+using VirtualControls2 = mp::mp_list<PlainVirtualControl<T>, SaturatedVirtualControl<T>, DynamicVirtualControl<T>>;
+template <class T>
+using VirtualControls6 = mp::mp_list<PlainVirtualControl6<T>, SaturatedVirtualControl6<T>, DynamicVirtualControl6<T>>;
+template <class T>
+using Attitudes6 = mp::mp_list<EulerAttitudeBackstepping<T>, SphereAttitudeBackstepping<T>>;
+const char* const kVirtualControls[] = {"plain", "saturated", "dynamic"};  // the order of the lists
+const char* const kAttitudes[] = {"angles", "sphere"};
+
+std::size_t index_of(const std::string& v, const char* const* names, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (v == names[i]) return i;
+  throw std::invalid_argument("unknown choice " + v);
+}
+std::size_t virtual_index(const Scenario& s) { return index_of(s.controller.text("virtual_control"), kVirtualControls, 3); }
+std::size_t attitude_index(const Scenario& s) { return index_of(s.controller.text("attitude_error"), kAttitudes, 2); }
+
+double controller_gravity(const Scenario& s) { return s.controller.number("gravity"); }
+
+template <class T>
+AnyThrustLaw<T> make_thrust_law(const ControllerConfig& c) {
+  AnyThrustLaw<T> t;
+  WeightedThrustLaw<T> w;
+  w.weight_ratio = T(c.number("weight_ratio"));
+  const std::string& law = c.text("thrust_law");
+  if (law == "conventional") t.law = ConventionalThrustLaw<T>{};
+  else if (law == "modified") t.law = ModifiedThrustLaw<T>{};
+  else if (law == "modified-nonnegative") t.law = NonNegativeThrustLaw<T, ModifiedThrustLaw<T>>{};
+  else if (law == "weighted") t.law = w;
+  else if (law == "weighted-nonnegative") t.law = NonNegativeThrustLaw<T, WeightedThrustLaw<T>>{w};
+  else throw std::invalid_argument("unknown thrust law " + law);
+  return t;
+}
+
+SaturationKind saturation_of(const std::string& s) {
+  return s == "algebraic" ? SaturationKind::algebraic : s == "arctan" ? SaturationKind::arctan : SaturationKind::tanh;
+}
+RepulsionProfile repulsion_of(const std::string& s) {
+  return s == "inverse" ? RepulsionProfile::inverse : RepulsionProfile::thesis;
+}
+
+// ---- PVTOL (Chapters 3-4) --------------------------------------------------------------------
+
+template <class VC>
+VC make_virtual2(const ControllerConfig& c, double gravity) {
+  using T = scalar_of_t<VC>;
+  const TranslationalGains<T> gains{T(c.number("gains.c11")), T(c.number("gains.c12")), T(c.number("gains.c21")),
+                                    T(c.number("gains.c22"))};
+  VC v;
+  v.gains = gains;
+  if constexpr (requires { v.b0; v.saturation; }) {
+    v.b0 = T(c.number("b0"));
+    v.saturation = saturation_of(c.text("saturation"));
+  }
+  if constexpr (requires { v.D1; }) {
+    v.gravity = T(gravity);
+    v.c0 = T(c.number("c0"));
+    v.D1 = T(c.number("D1"));
+    v.D2 = T(c.number("D2"));
+    v.K = T(c.number("K"));
+    v.repulsion = repulsion_of(c.text("repulsion"));
+    const std::string& d = c.text("deflection");
+    v.deflection = d == "none" ? DeflectionProfile::none : d == "thesis-raw" ? DeflectionProfile::thesis_raw
+                                                                            : DeflectionProfile::thesis;
+  }
+  return v;
+}
+
+template <class VC>
+CascadeController<scalar_of_t<VC>, VC, AnyThrustLaw<scalar_of_t<VC>>> make_cascade2(const Scenario& s) {
+  using T = scalar_of_t<VC>;
+  const ControllerConfig& c = s.controller;
+  CascadeController<T, VC, AnyThrustLaw<T>> k;
+  k.virtual_control = make_virtual2<VC>(c, controller_gravity(s));
+  k.thrust_law = make_thrust_law<T>(c);
+  k.attitude.gains = {T(c.number("gains.d1")), T(c.number("gains.d2"))};
+  k.gravity = T(controller_gravity(s));
+  k.epsilon = T(c.number("epsilon"));
+  return k;
+}
+
+std::vector<std::string> columns2(const Scenario& s) {
+  std::vector<std::string> cols = {"u1_bar", "k1", "k2", "k2_dot", "k2_ddot", "zeta1", "zeta2", "psi_norm", "ad_x", "ad_y"};
+  const std::string& vc = s.controller.text("virtual_control");
+  if (vc != "plain") cols.insert(cols.end(), {"ad_plain_x", "ad_plain_y"});
+  if (vc == "dynamic") cols.insert(cols.end(), {"delta_x", "delta_y", "delta_dot_x", "delta_dot_y"});
+  return cols;
+}
+
+/// The diagnostic row of a PVTOL cascade output: the uncured -C1 lambda - C2 sigma at the control
+/// point `p` (cured parts) and the added dynamics' memory (dynamic part).
+template <class VC, class Out, class Mem>
+void diag2(std::vector<double>& row, const VC& vc, const Out& out, const Mem& mem, const ControlPointState<double>& p) {
+  const auto& d = out.diag;
+  const double v[] = {d.u1_bar, d.k1, d.k2, d.k2_dot, d.k2_ddot, d.zeta1, d.zeta2, d.psi_norm, d.a_d.x(), d.a_d.y()};
+  row.insert(row.end(), std::begin(v), std::end(v));
+  if constexpr (!std::is_same_v<VC, PlainVirtualControl<double>>) {
+    const Vec2<double> a = vc.gains.apply(Vec2<double>(p.lambda_x, p.lambda_y), Vec2<double>(p.sigma_x, p.sigma_y));
+    row.insert(row.end(), {a.x(), a.y()});
+  }
+  if constexpr (std::is_same_v<VC, DynamicVirtualControl<double>>) {
+    const auto& m = mem.virtual_control;
+    row.insert(row.end(), {m.delta.x(), m.delta.y(), m.delta_dot.x(), m.delta_dot.y()});
+  }
+}
+
+RunResult run2(const Scenario& s, bool record) {
+  return mp::mp_with_index<3>(virtual_index(s), [&](auto i) {
+    using VC = mp::mp_at_c<VirtualControls2<double>, i>;
+    const auto k = make_cascade2<VC>(s);
+    return run_closed_loop<PvtolAppPlant>(s, k, record, [](std::vector<double>& row, double, const auto& loop,
+                                                            const auto& xs, const auto& out) {
+      diag2(row, loop.controller.virtual_control, out, loop.memory(xs), loop.plant.control_point(loop.kinematics(xs)));
+    });
+  });
+}
+
+std::unique_ptr<ControllerInstance> make2(const Scenario& s) {
+  return mp::mp_with_index<3>(virtual_index(s), [&](auto i) {
+    using VC = mp::mp_at_c<VirtualControls2<double>, i>;
+    using VCf = mp::mp_at_c<VirtualControls2<float>, i>;
+    const auto k = make_cascade2<VC>(s);
+    return make_instance<PvtolAppPlant>(s, k, make_cascade2<VCf>(s), columns2(s),
+                                        [k](const auto& out, const auto& mem, const PvtolKinematics<double>& kin) {
+                                          std::vector<double> row;
+                                          // ad_plain at the control point of the controller's epsilon
+                                          diag2(row, k.virtual_control, out, mem,
+                                                to_control_point(kin.cg, k.epsilon, kin.c, kin.s));
+                                          return row;
+                                        });
+  });
+}
+
+// ---- 6DOF (Chapter 5) ------------------------------------------------------------------------
+
+template <class T>
+ReferenceTrajectory<T> make_reference(const ControllerConfig& c) {
+  ReferenceTrajectory<T> r;
+  const std::string& kind = c.text("reference.type");
+  r.kind = kind == "step" ? ReferenceKind::step : kind == "helix" ? ReferenceKind::helix : ReferenceKind::constant;
+  auto v3 = [&](const std::string& k) {
+    return Vec3<T>(T(c.number(k + ".x")), T(c.number(k + ".y")), T(c.number(k + ".z")));
+  };
+  r.p0 = v3("reference.position");
+  r.p1 = v3("reference.to");
+  r.t_step = T(c.number("reference.time"));
+  r.centre = v3("reference.centre");
+  r.radius = T(c.number("reference.radius"));
+  r.rate = T(c.number("reference.rate"));
+  r.phase = T(c.number("reference.phase"));
+  r.climb = T(c.number("reference.climb"));
+  return r;
+}
+
+template <class VC>
+VC make_virtual6(const ControllerConfig& c, double gravity) {
+  using T = scalar_of_t<VC>;
+  VC v;
+  v.gains.c1h = T(c.number("gains.c11"));
+  v.gains.c2h = T(c.number("gains.c12"));
+  v.gains.c1v = T(c.number("gains.c21"));
+  v.gains.c2v = T(c.number("gains.c22"));
+  if constexpr (std::is_same_v<VC, SaturatedVirtualControl6<T>>) {
+    v.b0 = T(c.number("b0"));
+    v.saturation = saturation_of(c.text("saturation"));
+  }
+  if constexpr (std::is_same_v<VC, DynamicVirtualControl6<T>>) {
+    v.gravity = T(gravity);
+    v.c0 = T(c.number("c0"));
+    v.D1 = T(c.number("D1"));
+    v.D2 = T(c.number("D2"));
+    v.K = T(c.number("K"));
+    v.repulsion = repulsion_of(c.text("repulsion"));
+    v.deflect = c.text("deflection") != "none";
+  }
+  return v;
+}
+
+/// The controller of a 6DOF cascade scenario (the model's parameters: exact knowledge).
+template <class VC, class Att>
+auto make_cascade6(const Scenario& s) {
+  using T = scalar_of_t<VC>;
+  const ControllerConfig& cc = s.controller;
+  const RigidBodyModelConfig& rb = *s.model.rigid_body;
+  Cascade6Controller<T, VC, AnyThrustLaw<T>, Att> k;
+  const double g = controller_gravity(s);
+  k.vehicle.mass = T(rb.mass);
+  k.vehicle.gravity = T(g);
+  k.vehicle.Ixx = T(rb.Ixx);
+  k.vehicle.Izz = T(rb.Izz);
+  k.vehicle.eccentricity = T(rb.eccentricity);
+  k.virtual_control = make_virtual6<VC>(cc, g);
+  k.thrust_law = make_thrust_law<T>(cc);
+  k.attitude.d1 = T(cc.number("gains.d1"));
+  k.attitude.d2 = T(cc.number("gains.d2"));
+  k.yaw_damping = T(cc.number("yaw_damping"));
+  k.reference = make_reference<T>(cc);
+  return k;
+}
+
+std::vector<std::string> columns6(const Scenario& s) {
+  std::vector<std::string> cols = {"T_bar_cmd", "k1",       "r3d_x", "r3d_y", "r3d_z",   "ad_x", "ad_y",
+                                   "ad_z",      "psi_norm", "error_angle", "zeta1", "zeta2", "lyapunov"};
+  if (s.controller.text("virtual_control") == "dynamic")
+    cols.insert(cols.end(), {"delta_x", "delta_y", "delta_z", "delta_dot_x", "delta_dot_y", "delta_dot_z"});
+  return cols;
+}
+
+template <class VC, class Out, class Mem>
+void diag6(std::vector<double>& row, const Out& out, const Mem& mem) {
+  const auto& d = out.diag;
+  const double v[] = {d.T_bar,     d.k1,       d.r3d.x(), d.r3d.y(), d.r3d.z(), d.a_d.x(), d.a_d.y(),
+                      d.a_d.z(),   d.psi_norm, d.attitude.error_angle, d.attitude.zeta1, d.attitude.zeta2,
+                      d.attitude.lyapunov};
+  row.insert(row.end(), std::begin(v), std::end(v));
+  if constexpr (std::is_same_v<VC, DynamicVirtualControl6<double>>) {
+    for (int i = 0; i < 3; ++i) row.push_back(mem.delta[i]);
+    for (int i = 0; i < 3; ++i) row.push_back(mem.delta_dot[i]);
+  }
+}
+
+template <class F>
+auto with_cascade6_types(const Scenario& s, F&& f) {
+  return mp::mp_with_index<3>(virtual_index(s), [&](auto i) {
+    return mp::mp_with_index<2>(attitude_index(s), [&](auto j) {
+      return f(mp::mp_list<mp::mp_at_c<VirtualControls6<double>, i>, mp::mp_at_c<Attitudes6<double>, j>,
+                           mp::mp_at_c<VirtualControls6<float>, i>, mp::mp_at_c<Attitudes6<float>, j>>{});
+    });
+  });
+}
+
+RunResult run6(const Scenario& s, bool record) {
+  return with_cascade6_types(s, [&](auto types) {
+    using Types = decltype(types);
+    using VC = mp::mp_at_c<Types, 0>;
+    using Att = mp::mp_at_c<Types, 1>;
+    return run_closed_loop<RigidBodyAppPlant>(s, make_cascade6<VC, Att>(s), record,
+                                              [](std::vector<double>& row, double, const auto& loop, const auto& xs,
+                                                 const auto& out) { diag6<VC>(row, out, loop.memory(xs)); });
+  });
+}
+
+std::unique_ptr<ControllerInstance> make6(const Scenario& s) {
+  return with_cascade6_types(s, [&](auto types) {
+    using Types = decltype(types);
+    using VC = mp::mp_at_c<Types, 0>;
+    using Att = mp::mp_at_c<Types, 1>;
+    using VCf = mp::mp_at_c<Types, 2>;
+    using Attf = mp::mp_at_c<Types, 3>;
+    return make_instance<RigidBodyAppPlant>(s, make_cascade6<VC, Att>(s), make_cascade6<VCf, Attf>(s), columns6(s),
+                                            [](const auto& out, const auto& mem, const auto&) {
+                                              std::vector<double> row;
+                                              diag6<VC>(row, out, mem);
+                                              return row;
+                                            });
+  });
+}
+
+void finalize(Scenario& sc, const std::vector<std::string>& given, const FailAt& fail) {
+  auto has = [&](const std::string& k) { return std::find(given.begin(), given.end(), k) != given.end(); };
+  ControllerConfig& c = sc.controller;
+  const double g = c.number("gravity");
+  if (!has("b0")) c.values["b0"].number = 0.5 * g;  // b0 = g/2 (the thesis's 0.5 at g = 1)
+  if (!(c.number("b0") < g))
+    fail("b0", "expected a number < g = " + std::to_string(g) + " (0 < b0 < g keeps a_d off the singular point)");
+  if (!is_rigid_body_model(sc.model.type)) return;
+  if (c.text("deflection") == "thesis-raw")
+    fail("deflection", "thesis-raw is the 2D law (4.45); the 3D h2 is continuous: expected one of: thesis, none");
+  const std::map<std::string, std::vector<std::string>> only = {
+      {"constant", {"reference.to.x", "reference.to.y", "reference.to.z", "reference.time", "reference.centre.x",
+                    "reference.centre.y", "reference.centre.z", "reference.radius", "reference.rate",
+                    "reference.phase", "reference.climb"}},
+      {"step", {"reference.centre.x", "reference.centre.y", "reference.centre.z", "reference.radius",
+                "reference.rate", "reference.phase", "reference.climb"}},
+      {"helix", {"reference.position.x", "reference.position.y", "reference.position.z", "reference.to.x",
+                 "reference.to.y", "reference.to.z", "reference.time"}}};
+  const std::string& kind = c.text("reference.type");
+  for (const auto& k : only.at(kind))
+    if (has(k)) fail(k, "does not apply to reference.type " + kind);
+}
+
+}  // namespace
+
+ControllerEntry cascade_entry() {
+  ControllerEntry e;
+  e.name = "cascade";
+  e.summary =
+      "Cascade: virtual control -> inversion (k1, k2) -> thrust law -> roll backstepping. "
+      "6DOF (symmetric-vtol, Chapter 5): inversion to thrust and thrust direction r3d, attitude "
+      "backstepping of r3 (angles or sphere), tau_z = -k wz; horizontal axes take the c11/c12 "
+      "gains, the vertical axis c21/c22; b0 defaults to g/2.";
+  e.thesis =
+      "Ch. 3 (3.17)-(3.37), (3.56), (3.62), (3.69)-(3.70); Ch. 4 (4.2), (4.14)-(4.17), (4.18)-(4.24), "
+      "(4.44)-(4.45); Ch. 5 (docs/chapter5.md)";
+  e.plants = {"pvtol", "symmetric-vtol"};
+  e.params = {
+choice("thrust_law", "modified-nonnegative",
+               {"conventional", "modified", "modified-nonnegative", "weighted",
+                "weighted-nonnegative"},
+               "u1 law: k1 (3.23) | k1 cos zeta1 (3.56) | max(0, k1 cos zeta1) (3.62) | "
+               "min |W psi| (3.69) | its non-negative clamp"),
+        nonnegative("weight_ratio", "1.0", "-",
+                    "wx^2/wy^2 of the weighted law (3.66); 0 = vertical linearisation (3.70)"),
+        choice("virtual_control", "plain", {"plain", "saturated", "dynamic"},
+               "a_d: -C1 lambda - C2 sigma (4.2, controller A) | [a_dx, b0 phi(a_dy)] (4.14, "
+               "controller B) | a_d + delta with added dynamics (4.18-4.23, controller C)"),
+        num("b0", "g/2", "m/s^2", "saturated: vertical bound of a_d, 0 < b0 < g (4.14)", 0.0, true),
+        choice("saturation", "tanh", {"tanh", "algebraic", "arctan"},
+               "saturated: phi = tanh s | s/sqrt(1+s^2) | (2/pi) atan(pi s/2)"),
+        num("c0", "0.8", "-", "dynamic: radius of the active region |a_d - g| < c0 g, 0 < c0 < 1",
+            0.0, true, 1.0),
+        positive("D1", "100", "1/s^2", "dynamic: delta stiffness (4.22)"),
+        positive("D2", "20", "1/s", "dynamic: delta damping (4.22)"),
+        nonnegative("K", "50", "-", "dynamic: deflection gain of h2 (4.45)"),
+        choice("repulsion", "thesis", {"thesis", "inverse"},
+               "dynamic: f(s) = 1/s + s/(c0 g)^2 - 2/(c0 g) (4.44) | 1/s - 1/(c0 g)"),
+        choice("deflection", "thesis", {"thesis", "thesis-raw", "none"},
+               "dynamic: h2 of (4.45), sliding (Filippov) where its switching surface attracts | "
+               "(4.45) with the literal sign() (chatters there) | h2 = 0 (radial repulsion only)"),
+        positive("gains.c11", "1.0", "1/s^2", "horizontal position gain (3.17)"),
+        positive("gains.c12", "2.0", "1/s", "horizontal velocity gain (3.17)"),
+        positive("gains.c21", "1.0", "1/s^2", "vertical position gain (3.17)"),
+        positive("gains.c22", "2.0", "1/s", "vertical velocity gain (3.17)"),
+        positive("gains.d1", "1.0", "1/s^2", "roll-error stiffness (3.25)"),
+        positive("gains.d2", "2.0", "1/s", "roll-error damping (3.25)"),
+        only_for(nonnegative("epsilon", "model.epsilon", "m",
+                    "coupling assumed by the controller (model mismatch studies; PVTOL only)"), k2d),
+        positive("gravity", "model.gravity", "m/s^2", "g assumed by the controller"),
+        only_for(choice("attitude_error", "sphere", {"angles", "sphere"},
+               "6DOF: roll/pitch errors with exact linear dynamics (singular at pitch +-pi/2) | "
+               "geometric error on S^2, V' = -d2 |e_w|^2 (docs/chapter5.md)"), k6dof),
+        only_for(nonnegative("yaw_damping", "0.02", "N m s", "6DOF: k of tau_z = -k wz (2.45)"), k6dof),
+        only_for(choice("reference.type", "constant", {"constant", "step", "helix"},
+               "6DOF reference lambda_r(t) of the control point: position | position, then `to` "
+               "from `time` | centre + radius (cos, sin)(rate t + phase) + climb t Ez"), k6dof),
+        only_for(num("reference.position.x", "0", "m", "6DOF reference: constant / step-before x"), k6dof),
+        only_for(num("reference.position.y", "0", "m", "6DOF reference: constant / step-before y"), k6dof),
+        only_for(num("reference.position.z", "0", "m", "6DOF reference: constant / step-before z"), k6dof),
+        only_for(num("reference.to.x", "0", "m", "6DOF step reference: x from `time` on"), k6dof),
+        only_for(num("reference.to.y", "0", "m", "6DOF step reference: y from `time` on"), k6dof),
+        only_for(num("reference.to.z", "0", "m", "6DOF step reference: z from `time` on"), k6dof),
+        only_for(nonnegative("reference.time", "1.0", "s", "6DOF step reference: step time"), k6dof),
+        only_for(num("reference.centre.x", "0", "m", "6DOF helix: centre x"), k6dof),
+        only_for(num("reference.centre.y", "0", "m", "6DOF helix: centre y"), k6dof),
+        only_for(num("reference.centre.z", "0", "m", "6DOF helix: centre z at t = 0"), k6dof),
+        only_for(nonnegative("reference.radius", "1.0", "m", "6DOF helix: radius"), k6dof),
+        only_for(num("reference.rate", "0.5", "rad/s", "6DOF helix: angular rate"), k6dof),
+        only_for(num("reference.phase", "0", "rad", "6DOF helix: phase at t = 0"), k6dof),
+        only_for(num("reference.climb", "0", "m/s", "6DOF helix: vertical speed (0 = circle)"), k6dof)};
+  e.finalize = finalize;
+  e.diagnostic_columns = [](const Scenario& s) { return is_rigid_body_model(s.model.type) ? columns6(s) : columns2(s); };
+  e.run = [](const Scenario& s, bool record) { return is_rigid_body_model(s.model.type) ? run6(s, record) : run2(s, record); };
+  e.make = [](const Scenario& s) { return is_rigid_body_model(s.model.type) ? make6(s) : make2(s); };
+  return e;
+}
+
+}  // namespace vtolkit::app

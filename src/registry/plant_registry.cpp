@@ -1,0 +1,272 @@
+// The plants of the registry: their metrics (defined once, identical for every controller run on
+// them; docs/metrics.md), their CSV columns and the model helpers the registrations share.
+#include <cmath>
+#include <stdexcept>
+
+#include "aero/aero_config.hpp"
+#include "registry/registry.hpp"
+#include "registry/run_loop.hpp"
+#include "vtolkit/models/control_point.hpp"
+#include "vtolkit/models/symmetric_vtol.hpp"
+
+namespace vtolkit::app {
+namespace {
+
+MetricSpec cost(std::string name, int index, std::string unit, std::string definition) {
+  return {std::move(name), std::move(unit), std::move(definition),
+          [index](const RunMetrics& m) -> std::optional<double> { return m.costs[index]; }};
+}
+MetricSpec feature(std::string name, std::string unit, std::string definition, double RunMetrics::*field) {
+  return {std::move(name), std::move(unit), std::move(definition),
+          [field](const RunMetrics& m) -> std::optional<double> { return m.*field; }};
+}
+MetricSpec settle() {
+  return {"settle_time", "s",
+          "time the control-point error |mu - mu_r| last fell below simulation.settle_tolerance "
+          "(undefined if the run did not end inside it)",
+          [](const RunMetrics& m) { return m.settle_time; }};
+}
+
+std::vector<MetricSpec> pvtol_metrics() {
+  return {cost("cost_mu", 0, "(m + m/s) s",
+               "int |mu - mu_r| dt, mu = (lambda_x, sigma_x, lambda_y, sigma_y) at the control point of the "
+               "plant's epsilon (Table 3.1 row 1)"),
+          cost("cost_u1", 1, "m/s", "int (|u1| - g) dt (Table 3.1 row 2)"),
+          cost("cost_u2", 2, "rad/s", "int |u2| dt (Table 3.1 row 3)"),
+          {"cost_total", "-", "cost_mu + cost_u1 + cost_u2 (Table 3.1 row 4)",
+           [](const RunMetrics& m) -> std::optional<double> { return m.costs[0] + m.costs[1] + m.costs[2]; }},
+          feature("peak_mu", "m, m/s", "max |mu - mu_r| (samples and accepted steps)", &RunMetrics::peak_mu),
+          feature("final_mu", "m, m/s", "|mu - mu_r| at the end", &RunMetrics::final_mu),
+          settle(),
+          feature("peak_error_cg", "m, m/s", "max |(x, vx, y, vy) - reference| at the CG", &RunMetrics::peak_error_cg),
+          feature("final_error_cg", "m, m/s", "|(x, vx, y, vy) - reference| at the CG at the end",
+                  &RunMetrics::final_error_cg),
+          feature("peak_u1", "m/s^2", "max u1", &RunMetrics::peak_u1),
+          feature("min_u1", "m/s^2", "min u1", &RunMetrics::min_u1),
+          feature("initial_u1", "m/s^2", "u1 at t = 0", &RunMetrics::initial_u1),
+          feature("peak_abs_u2", "rad/s^2", "max |u2|", &RunMetrics::peak_abs_u2),
+          feature("final_theta", "rad", "roll angle theta at the end", &RunMetrics::final_angle),
+          feature("turns", "-", "(theta_end - theta_0) / 2 pi: net roll rotation in turns", &RunMetrics::turns)};
+}
+
+std::vector<MetricSpec> rigid_body_metrics() {
+  return {cost("cost_mu", 0, "(m + m/s) s",
+               "int |[lambda - lambda_r; sigma - lambda_r']| dt at the control point c = Ixx/(m l) (2.46) "
+               "(the 6DOF form of Table 3.1 row 1; the CG when l = 0)"),
+          cost("cost_u1", 1, "m/s", "int (|Tz|/m - g) dt (the 6DOF form of Table 3.1 row 2)"),
+          cost("cost_u2", 2, "rad/s",
+               "int |(tau_x, tau_y)|/Ixx dt: lateral angular acceleration (the 6DOF form of Table 3.1 row 3)"),
+          {"cost_total", "-", "cost_mu + cost_u1 + cost_u2",
+           [](const RunMetrics& m) -> std::optional<double> { return m.costs[0] + m.costs[1] + m.costs[2]; }},
+          cost("cost_thrust", 3, "N s", "int |Tz - m g| dt: thrust effort about hover"),
+          cost("cost_torque", 4, "N m s", "int |tau| dt: torque effort (symmetric-vtol: tau = (l Ty, -l Tx, tau_z))"),
+          feature("peak_mu", "m, m/s", "max error at the control point", &RunMetrics::peak_mu),
+          feature("final_mu", "m, m/s", "error at the control point at the end", &RunMetrics::final_mu),
+          settle(),
+          feature("peak_error_cg", "m, m/s", "max |[x - x_r; v - x_r']| at the CG", &RunMetrics::peak_error_cg),
+          feature("final_error_cg", "m, m/s", "|[x - x_r; v - x_r']| at the CG at the end", &RunMetrics::final_error_cg),
+          feature("peak_u1", "m/s^2", "max Tz/m", &RunMetrics::peak_u1),
+          feature("min_u1", "m/s^2", "min Tz/m", &RunMetrics::min_u1),
+          feature("initial_u1", "m/s^2", "Tz/m at t = 0", &RunMetrics::initial_u1),
+          feature("peak_abs_u2", "rad/s^2", "max |(tau_x, tau_y)|/Ixx", &RunMetrics::peak_abs_u2),
+          feature("final_tilt", "rad", "angle of the thrust axis from Ez at the end", &RunMetrics::final_angle)};
+}
+
+const std::vector<std::string>& pvtol_state_columns() {
+  static const std::vector<std::string> c = {"t", "lambda_x", "sigma_x", "lambda_y", "sigma_y", "theta", "omega",
+                                             "x", "vx",       "y",       "vy",       "u1",      "u2",    "mu_norm",
+                                             "error_norm"};
+  return c;
+}
+const std::vector<std::string>& rigid_body_state_columns() {
+  static const std::vector<std::string> c = {
+      "t",       "x",       "y",       "z",       "vx",       "vy",      "vz",      "lambda_x", "lambda_y",
+      "lambda_z", "sigma_x", "sigma_y", "sigma_z", "qw",      "qx",       "qy",      "qz",      "roll",
+      "pitch",   "yaw",     "omega_x", "omega_y", "omega_z", "T_z",      "tau_x",   "tau_y",   "tau_z",
+      "T_x",     "T_y",     "T_bar",   "tilt",    "ref_x",   "ref_y",    "ref_z",   "mu_norm", "error_norm"};
+  return c;
+}
+
+}  // namespace
+
+const MetricSpec* PlantEntry::find_metric(const std::string& n) const {
+  for (const auto& m : metrics)
+    if (m.name == n) return &m;
+  return nullptr;
+}
+std::vector<std::string> PlantEntry::metric_names() const {
+  std::vector<std::string> v;
+  for (const auto& m : metrics) v.push_back(m.name);
+  return v;
+}
+
+const std::vector<PlantEntry>& plant_registry() {
+  static const std::vector<PlantEntry> plants = [] {
+    std::vector<PlantEntry> v = {{"pvtol", pvtol_metrics(), pvtol_state_columns(), {}},
+                                 {"vtol6", rigid_body_metrics(), rigid_body_state_columns(), {}},
+                                 {"symmetric-vtol", rigid_body_metrics(), rigid_body_state_columns(), {}}};
+    for (auto& p : v) p.names_ = p.metric_names();
+    return v;
+  }();
+  return plants;
+}
+
+const PlantEntry& plant_entry(const std::string& model_type) {
+  for (const auto& p : plant_registry())
+    if (p.name == model_type) return p;
+  throw std::invalid_argument("no plant " + model_type);
+}
+
+std::optional<double> RunResult::metric(const std::string& name) const {
+  if (!plant) throw std::out_of_range("run has no plant");
+  const MetricSpec* m = plant->find_metric(name);
+  if (!m) throw std::out_of_range("model " + plant->name + " has no metric " + name);
+  return m->value(metrics);
+}
+double RunResult::metric_or_nan(const std::string& name) const {
+  const auto v = metric(name);
+  return v ? *v : std::nan("");
+}
+
+std::size_t TimeSeries::column(const std::string& name) const {
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (columns[i] == name) return i;
+  throw std::out_of_range("no column " + name);
+}
+
+// ---- models -------------------------------------------------------------------------------------
+
+Pvtol<double> make_pvtol(const ModelConfig& m) {
+  Pvtol<double> p;
+  p.params.gravity = m.gravity;
+  p.params.epsilon = m.epsilon;
+  return p;
+}
+
+PvtolState<double> initial_cg_state(const Scenario& s) {
+  const auto& v = s.initial_state.values;
+  if (s.initial_state.coordinates == Coordinates::centre_of_gravity) return {v[0], v[1], v[2], v[3], v[4], v[5]};
+  ControlPointState<double> p{v[0], v[1], v[2], v[3], v[4], v[5]};
+  return to_centre_of_gravity(p, s.model.epsilon);
+}
+
+namespace {
+const RigidBodyModelConfig& rigid_body_of(const ModelConfig& m) {
+  if (!m.rigid_body) throw std::invalid_argument("model " + m.type + " has no rigid-body parameters");
+  return *m.rigid_body;
+}
+}  // namespace
+
+Vtol6Params<double> make_vtol6_params(const ModelConfig& m) {
+  const RigidBodyModelConfig& rb = rigid_body_of(m);
+  if (m.type == "symmetric-vtol") {
+    SymmetricVtolParams<double> p;
+    p.mass = rb.mass;
+    p.gravity = m.gravity;
+    p.Ixx = rb.Ixx;
+    p.Izz = rb.Izz;
+    p.eccentricity = rb.eccentricity;
+    p.quaternion_gain = rb.quaternion_gain;
+    return general_params(p);  // (2.44), corrected
+  }
+  Vtol6Params<double> p;
+  p.mass = rb.mass;
+  p.gravity = m.gravity;
+  p.inertia = Vec3<double>(rb.Ixx, rb.Iyy, rb.Izz);
+  p.coupling = coupling_matrix(rb.eccentricity);  // (2.38)
+  p.quaternion_gain = rb.quaternion_gain;
+  return p;
+}
+
+double control_point_offset(const ModelConfig& m) {
+  const RigidBodyModelConfig& rb = rigid_body_of(m);
+  return rb.eccentricity == 0.0 ? 0.0 : rb.Ixx / (rb.mass * rb.eccentricity);  // (2.47)
+}
+
+RigidBodyState<double> initial_rigid_body_state(const Scenario& s) {
+  if (!s.initial_state.rigid_body) throw std::invalid_argument("scenario has no 6DOF initial state");
+  const RigidBodyInitialState& is = *s.initial_state.rigid_body;
+  const Quaternion<double> q =
+      is.quaternion_given
+          ? Quaternion<double>{is.quaternion[0], is.quaternion[1], is.quaternion[2], is.quaternion[3]}
+          : quaternion_from_euler(EulerAngles<double>{is.euler[0], is.euler[1], is.euler[2]});
+  const Vec3<double> w(is.body_rate[0], is.body_rate[1], is.body_rate[2]);
+  const Vec3<double> pos(is.position[0], is.position[1], is.position[2]);
+  const Vec3<double> vel(is.velocity[0], is.velocity[1], is.velocity[2]);
+  if (is.coordinates == Coordinates::control_point)
+    return cg_from_control_point(ControlPoint6<double>{pos, vel}, q, w, control_point_offset(s.model));
+  RigidBodyState<double> st;
+  st.position = pos;
+  st.velocity = vel;
+  st.attitude = q;
+  st.body_rate = w;
+  return st;
+}
+
+PvtolAppPlant make_pvtol_plant(const Scenario& s) {
+  PvtolAppPlant p;
+  static_cast<Pvtol<double>&>(p) = make_pvtol(s.model);
+  return p;
+}
+
+RigidBodyAppPlant make_rigid_body_plant(const Scenario& s) {
+  RigidBodyAppPlant p;
+  p.params = make_vtol6_params(s.model);
+  configure_aero(p, s.model.aero.get());
+  p.control_point_offset = control_point_offset(s.model);
+  return p;
+}
+
+std::vector<std::string> plant_columns(const Scenario& s) {
+  std::vector<std::string> c = plant_entry(s.model.type).state_columns;
+  if (is_rigid_body_model(s.model.type) && s.model.aero && s.model.aero->enabled())
+    for (const auto& a : aero_columns()) c.push_back(a);
+  return c;
+}
+
+void append_plant_row(std::vector<double>& data, const PvtolAppPlant& plant, double t, const PvtolPlant::Kinematics& k,
+                      const PvtolPlant::Input& u, const PvtolPlant::Reference& r) {
+  const ControlPointState<double> p = plant.control_point(k);
+  const PlantSample q = plant.sample(k, u, r);
+  const auto& cg = k.cg;
+  const double row[] = {t,     p.lambda_x, p.sigma_x, p.lambda_y, p.sigma_y, p.theta, p.omega, cg.x,
+                        cg.vx, cg.y,       cg.vy,     u.u1,       u.u2,      q.mu,    q.error_cg};
+  data.insert(data.end(), std::begin(row), std::end(row));
+}
+
+void append_plant_row(std::vector<double>& data, const RigidBodyAppPlant& plant, double t,
+                      const RigidBodyAppPlant::Kinematics& k, const RigidBodyAppPlant::Input& u,
+                      const RigidBodyAppPlant::Reference& r) {
+  const RigidBodyState<double>& st = k.state;
+  const double c = plant.control_point_offset;
+  const ControlPoint6<double> p = to_control_point(st, c, k.R);
+  const EulerAngles<double> e = euler_from_rotation(k.R);
+  const Quaternion<double> q = normalised(st.attitude);
+  const Vec3<double> fc = plant.params.coupling * u.torque;  // E tau: the body force (Tx, Ty, 0)
+  const PlantSample smp = plant.sample(k, u, r);
+  const double row[] = {t,
+                        st.position.x(), st.position.y(), st.position.z(),
+                        st.velocity.x(), st.velocity.y(), st.velocity.z(),
+                        p.lambda.x(), p.lambda.y(), p.lambda.z(),
+                        p.sigma.x(), p.sigma.y(), p.sigma.z(),
+                        q.w, q.x, q.y, q.z,
+                        e.roll, e.pitch, e.yaw,
+                        st.body_rate.x(), st.body_rate.y(), st.body_rate.z(),
+                        u.thrust, u.torque.x(), u.torque.y(), u.torque.z(), fc.x(), fc.y(),
+                        control_point_thrust(u.thrust, st.body_rate, plant.params.mass, c),  // (2.47)
+                        smp.angle, r.p.x(), r.p.y(), r.p.z(), smp.mu, smp.error_cg};
+  data.insert(data.end(), std::begin(row), std::end(row));
+  if (plant.aero_enabled) {
+    const auto a = aero_row(plant, st, k.R);
+    data.insert(data.end(), a.begin(), a.end());
+  }
+}
+
+std::vector<std::string> plant_state_names(const PvtolAppPlant*) { return {"x", "vx", "y", "vy", "theta", "omega"}; }
+std::vector<std::string> plant_state_names(const RigidBodyAppPlant*) {
+  return {"x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "omega_x", "omega_y", "omega_z"};
+}
+std::vector<std::string> plant_input_names(const PvtolAppPlant*) { return {"u1", "u2"}; }
+std::vector<std::string> plant_input_names(const RigidBodyAppPlant*) { return {"T_z", "tau_x", "tau_y", "tau_z"}; }
+
+}  // namespace vtolkit::app
