@@ -24,10 +24,10 @@
 #include "campaign/campaign.hpp"
 #include "io/atomic_file.hpp"
 #include "io/run_output.hpp"
-#include "registry/cascade6_registry.hpp"
+#include "registry/registry.hpp"
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
-#include "registry/vtol6_registry.hpp"
+#include "registry/registry.hpp"
 #include "reproduce/reproduce.hpp"
 #include "scenario/scenario.hpp"
 

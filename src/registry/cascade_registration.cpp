@@ -12,6 +12,7 @@
 #include <boost/mp11/algorithm.hpp>
 #include <boost/mp11/list.hpp>
 
+#include "registry/cascade_registration.hpp"
 #include "registry/registry.hpp"
 #include "registry/run_loop.hpp"
 #include "vtolkit/control/any_thrust_law.hpp"
@@ -144,6 +145,16 @@ void diag2(std::vector<double>& row, const VC& vc, const Out& out, const Mem& me
   }
 }
 
+std::vector<std::string> memory_names2(const Scenario& s) {
+  std::vector<std::string> n = {"k2_ref"};
+  if (s.controller.text("virtual_control") == "dynamic") n.insert(n.end(), {"delta_x", "delta_y", "delta_dot_x", "delta_dot_y"});
+  return n;
+}
+std::vector<std::string> memory_names6(const Scenario& s) {
+  if (s.controller.text("virtual_control") != "dynamic") return {};
+  return {"delta_x", "delta_y", "delta_z", "delta_dot_x", "delta_dot_y", "delta_dot_z"};
+}
+
 RunResult run2(const Scenario& s, bool record) {
   return mp::mp_with_index<3>(virtual_index(s), [&](auto i) {
     using VC = mp::mp_at_c<VirtualControls2<double>, i>;
@@ -167,7 +178,8 @@ std::unique_ptr<ControllerInstance> make2(const Scenario& s) {
                                           diag2(row, k.virtual_control, out, mem,
                                                 to_control_point(kin.cg, k.epsilon, kin.c, kin.s));
                                           return row;
-                                        });
+                                        },
+                                        memory_names2(s));
   });
 }
 
@@ -292,7 +304,8 @@ std::unique_ptr<ControllerInstance> make6(const Scenario& s) {
                                               std::vector<double> row;
                                               diag6<VC>(row, out, mem);
                                               return row;
-                                            });
+                                            },
+                                            memory_names6(s));
   });
 }
 
@@ -320,6 +333,22 @@ void finalize(Scenario& sc, const std::vector<std::string>& given, const FailAt&
 }
 
 }  // namespace
+
+PvtolCascade make_pvtol_cascade(const Scenario& s) {
+  if (s.controller.type != "cascade" || s.model.type != "pvtol")
+    throw std::invalid_argument("not a PVTOL cascade scenario (controller.type cascade on model.type pvtol)");
+  PvtolCascade k;
+  mp::mp_with_index<3>(virtual_index(s), [&](auto i) {
+    using VC = mp::mp_at_c<VirtualControls2<double>, i>;
+    const auto typed = make_cascade2<VC>(s);
+    k.virtual_control.part = typed.virtual_control;
+    k.thrust_law = typed.thrust_law;
+    k.attitude = typed.attitude;
+    k.gravity = typed.gravity;
+    k.epsilon = typed.epsilon;
+  });
+  return k;
+}
 
 ControllerEntry cascade_entry() {
   ControllerEntry e;

@@ -78,6 +78,7 @@ class ControllerInstance {
   virtual std::vector<std::string> input_names() const = 0;       ///< the plant input layout
   virtual std::vector<std::string> diagnostic_names() const = 0;  ///< the controller's diagnostics
   virtual std::size_t memory_size() const = 0;
+  virtual std::vector<std::string> memory_names() const = 0;     ///< the memory layout
   virtual std::vector<double> initial_memory(double t, const std::vector<double>& state) const = 0;
   virtual ControllerEvaluation evaluate(double t, const std::vector<double>& state,
                                         const std::vector<double>& memory) const = 0;

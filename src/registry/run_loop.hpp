@@ -95,10 +95,17 @@ template <class Plant, class Controller, class FloatController, class DiagValues
 class TypedControllerInstance final : public ControllerInstance {
  public:
   TypedControllerInstance(const Scenario& s, Controller c, FloatController f, std::vector<std::string> diag_names,
-                          DiagValues diag)
+                          DiagValues diag, std::vector<std::string> memory_names)
       : plant_(scenario_plant(s, static_cast<const Plant*>(nullptr))), c_(std::move(c)), f_(std::move(f)),
         names_(std::move(diag_names)), diag_(std::move(diag)),
-        x0_(state_vector(scenario_state(s, static_cast<const Plant*>(nullptr)))) {}
+        x0_(state_vector(scenario_state(s, static_cast<const Plant*>(nullptr)))),
+        memory_names_(std::move(memory_names)) {
+    if (memory_names_.size() != std::size_t(Controller::Memory::size)) {  // unnamed: memory_0, ...
+      memory_names_.clear();
+      for (int i = 0; i < Controller::Memory::size; ++i) memory_names_.push_back("memory_" + std::to_string(i));
+    }
+  }
+  std::vector<std::string> memory_names() const override { return memory_names_; }
   std::vector<std::string> state_names() const override { return plant_state_names(static_cast<const Plant*>(nullptr)); }
   std::vector<std::string> input_names() const override { return plant_input_names(static_cast<const Plant*>(nullptr)); }
   std::vector<std::string> diagnostic_names() const override { return names_; }
@@ -162,13 +169,15 @@ class TypedControllerInstance final : public ControllerInstance {
   std::vector<std::string> names_;
   DiagValues diag_;
   std::vector<double> x0_;
+  std::vector<std::string> memory_names_;
 };
 
 template <class Plant, class Controller, class FloatController, class DiagValues>
 std::unique_ptr<ControllerInstance> make_instance(const Scenario& s, Controller c, FloatController f,
-                                                  std::vector<std::string> names, DiagValues diag) {
+                                                  std::vector<std::string> names, DiagValues diag,
+                                                  std::vector<std::string> memory_names = {}) {
   return std::make_unique<TypedControllerInstance<Plant, Controller, FloatController, DiagValues>>(
-      s, std::move(c), std::move(f), std::move(names), std::move(diag));
+      s, std::move(c), std::move(f), std::move(names), std::move(diag), std::move(memory_names));
 }
 
 }  // namespace vtolkit::app

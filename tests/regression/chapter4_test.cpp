@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "campaign/campaign.hpp"
+#include "registry/cascade_registration.hpp"
 #include "registry/registry.hpp"
 #include "scenario/scenario.hpp"
 #include "vtolkit/sim/closed_loop.hpp"
@@ -184,12 +185,12 @@ TEST(Chapter4Fig4_2, ControllerBStaysInsideItsBoundButIsSlower) {
   measured("B: max |a_dy| of the uncured a_d", max_plain, 0.5);
   measured("B: min |a_d_bar - g_vec| (>= g - b0)", min_dist, 0.5);
   measured("B: peak |u2|", B.m().peak_abs_u2, 80);
-  measured("B / A: int |mu| dt", B.m().cost_mu / A.m().cost_mu, 1.1);
+  measured("B / A: int |mu| dt", B.m().costs[0] / A.m().costs[0], 1.1);
   EXPECT_LT(max_bar, 0.5);
   EXPECT_GT(max_plain, 1.0);
   EXPECT_GE(min_dist, 0.5);
   EXPECT_LE(B.m().peak_abs_u2, 80.0);  // [axis] Fig. 4.6 (e)
-  EXPECT_GT(B.m().cost_mu, 1.1 * A.m().cost_mu);
+  EXPECT_GT(B.m().costs[0], 1.1 * A.m().costs[0]);
   ASSERT_TRUE(A.m().settle_time && B.m().settle_time);
   measured("B - A: settling time (|mu| < 0.05) [s]", *B.m().settle_time - *A.m().settle_time, 0);
   EXPECT_GT(*B.m().settle_time, *A.m().settle_time);
@@ -279,7 +280,7 @@ TEST(Chapter4Fig4_2, TranslationalResponsesOfAAndCNearlyCoincide) {
   const auto dx = C.col("delta_x"), dy = C.col("delta_y");
   double peak_delta = 0;
   for (std::size_t i = 0; i < dx.size(); ++i) peak_delta = std::max(peak_delta, std::hypot(dx[i], dy[i]));
-  const double rel = std::abs(C.m().cost_mu - A.m().cost_mu) / A.m().cost_mu;
+  const double rel = std::abs(C.m().costs[0] - A.m().costs[0]) / A.m().costs[0];
   measured("|int|mu|_C - int|mu|_A| / int|mu|_A", rel, 0.01);
   measured("max |lambda_A - lambda_C|", max_dev, 0.1817);
   measured("C: peak |delta|", peak_delta, 0.1);
@@ -302,7 +303,7 @@ TEST(Chapter4Fig4_2, StepCountsAreModest) {
   const Fig42& f = fig42();
   for (const auto* r : {&f.A, &f.B, &f.C}) {
     const auto& rep = r->result.report;
-    measured("Fig 4.2 " + r->scenario.controller.virtual_control + ": accepted steps (events " +
+    measured("Fig 4.2 " + r->scenario.controller.text("virtual_control") + ": accepted steps (events " +
                  std::to_string(rep.events) + ", rhs " + std::to_string(rep.rhs_evaluations) + ")",
              static_cast<double>(rep.steps), 2000);
     EXPECT_LT(rep.steps, 2000u);
@@ -339,9 +340,9 @@ struct PropertyStats {
 /// accepted step: |a_d_bar - g_vec|, |delta|, |delta'|, finiteness of the state and the outputs.
 void property_run(const Scenario& sc, const std::string& label, PropertyStats& st) {
   using Loop = PvtolClosedLoop<PvtolCascade>;
-  const Loop loop{make_pvtol(sc.model), make_pvtol_cascade(sc.controller, sc.model)};
+  const Loop loop{make_pvtol(sc.model), make_pvtol_cascade(sc)};
   Loop::State x = loop.initial_state(initial_cg_state(sc));
-  const bool dynamic = sc.controller.virtual_control == "dynamic";
+  const bool dynamic = sc.controller.text("virtual_control") == "dynamic";
   double min_d = std::numeric_limits<double>::infinity();
   bool entered = false, finite = true;
   auto look = [&](const Loop::State& xs, const Loop::Output& out) {
@@ -349,7 +350,7 @@ void property_run(const Scenario& sc, const std::string& label, PropertyStats& s
     finite &= std::isfinite(out.u1) && std::isfinite(out.u2) && std::isfinite(out.diag.k2_ddot);
     const double d = std::hypot(out.diag.a_d.x(), out.diag.a_d.y() + sc.model.gravity);
     min_d = std::min(min_d, d);
-    entered |= d < sc.controller.c0 * sc.model.gravity;
+    entered |= d < sc.controller.number("c0") * sc.model.gravity;
     if (dynamic) {
       const auto m = Loop::memory(xs).virtual_control;
       st.max_delta = std::max(st.max_delta, m.delta.norm());
@@ -411,7 +412,7 @@ TEST(Chapter4Prop4_3_1, DynamicVirtualControlNeverReachesTheSingularity) {
     for (const auto& v : random.controllers)
       if (v.label == c_label) c_random = &v.scenario;
     ASSERT_TRUE(c_aimed && a_aimed && c_random);
-    ASSERT_EQ(c_aimed->controller.virtual_control, "dynamic");
+    ASSERT_EQ(c_aimed->controller.text("virtual_control"), "dynamic");
     ASSERT_EQ(c_aimed->simulation.options.duration, 20.0);
 
     PropertyStats st;
@@ -472,7 +473,7 @@ TEST(Chapter4SampledData, DynamicVirtualControlAt100HzStabilisesFig4_2) {
   ASSERT_TRUE(samp.m().settle_time.has_value());
   const auto dist = distance_to_singularity(samp);
   const double min_dist = *std::min_element(dist.begin(), dist.end());
-  const double rel = std::abs(samp.m().cost_mu - cont.m().cost_mu) / cont.m().cost_mu;
+  const double rel = std::abs(samp.m().costs[0] - cont.m().costs[0]) / cont.m().costs[0];
   measured("100 Hz: settling time [s]", *samp.m().settle_time, 15);
   measured("continuous: settling time [s]", *cont.m().settle_time, 15);
   measured("100 Hz: final |mu|", samp.m().final_mu, 0.05);

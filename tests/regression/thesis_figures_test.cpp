@@ -221,7 +221,7 @@ TEST(ThesisFig3_6, ConventionalLawStaysWithinTheFigureAxes) {
   const FigureRun f = run_figure("fig3_6", {kConventional});
   measured("Fig 3.6 conventional peak |mu|", f.m().peak_mu, 30);
   measured("Fig 3.6 conventional peak u1", f.m().peak_u1, 60);
-  measured("Fig 3.6 conventional peak |psi|", f.m().peak_psi, 80);
+  measured("Fig 3.6 conventional peak |psi|", f.max("psi_norm"), 80);
   EXPECT_GT(f.m().peak_mu, 20.0);
   EXPECT_LE(f.m().peak_mu, 30.0);
   EXPECT_GE(f.min("lambda_x"), -20.0);
@@ -233,7 +233,7 @@ TEST(ThesisFig3_6, ConventionalLawStaysWithinTheFigureAxes) {
   EXPECT_LE(f.m().peak_abs_u2, 40.0);
   EXPECT_GE(f.min("zeta1"), 0.0);
   EXPECT_LE(f.max("zeta1"), 4.0);
-  EXPECT_LE(f.m().peak_psi, 80.0);
+  EXPECT_LE(f.max("psi_norm"), 80.0);
 }
 
 // [text] §3.3.5.2: "the modified controller achieves this significantly faster, and with
@@ -245,13 +245,13 @@ TEST(ThesisFig3_6, ModifiedLawIsFasterAndUsesFarLessThrust) {
   const FigureRun conv = run_figure("fig3_6", {kConventional});
   const FigureRun mod = run_figure("fig3_6");
   measured("Fig 3.6 peak |mu| modified / conventional", mod.m().peak_mu / conv.m().peak_mu, 0.25);
-  measured("Fig 3.6 int|mu| modified / conventional", mod.m().cost_mu / conv.m().cost_mu, 0.5);
+  measured("Fig 3.6 int|mu| modified / conventional", mod.m().costs[0] / conv.m().costs[0], 0.5);
   measured("Fig 3.6 peak u1 modified / conventional", mod.m().peak_u1 / conv.m().peak_u1, 0.2);
-  measured("Fig 3.6 int(|u1|-g) modified / conventional", mod.m().cost_u1 / conv.m().cost_u1, 0.1);
+  measured("Fig 3.6 int(|u1|-g) modified / conventional", mod.m().costs[1] / conv.m().costs[1], 0.1);
   EXPECT_LT(mod.m().peak_mu, 0.25 * conv.m().peak_mu);
-  EXPECT_LT(mod.m().cost_mu, 0.5 * conv.m().cost_mu);
+  EXPECT_LT(mod.m().costs[0], 0.5 * conv.m().costs[0]);
   EXPECT_LT(mod.m().peak_u1, 0.2 * conv.m().peak_u1);
-  EXPECT_LT(mod.m().cost_u1, 0.1 * conv.m().cost_u1);
+  EXPECT_LT(mod.m().costs[1], 0.1 * conv.m().costs[1]);
   EXPECT_GE(mod.min("lambda_x"), -20.0);
   EXPECT_LE(mod.max("lambda_x"), 5.0);
   EXPECT_GE(mod.min("lambda_y"), -10.0);
@@ -259,7 +259,7 @@ TEST(ThesisFig3_6, ModifiedLawIsFasterAndUsesFarLessThrust) {
   EXPECT_GE(mod.m().min_u1, 0.0);  // (3.62): never negative
   EXPECT_GE(mod.min("zeta1"), 0.0);
   EXPECT_LE(mod.max("zeta1"), 4.0);
-  EXPECT_LE(mod.m().peak_psi, 80.0);
+  EXPECT_LE(mod.max("psi_norm"), 80.0);
 }
 
 // [text] §3.3.5.2: "Figure 3.6 (e) exhibits a sharp spike in the modified controller's roll
@@ -421,7 +421,7 @@ TEST(ThesisFig3_4, LawsNearlyCoincideWithinTheFigureAxes) {
     dx = std::max(dx, std::abs(conv.at(i, "lambda_x") - mod.at(i, "lambda_x")));
     dy = std::max(dy, std::abs(conv.at(i, "lambda_y") - mod.at(i, "lambda_y")));
   }
-  const double rel = std::abs(mod.m().cost_mu - conv.m().cost_mu) / conv.m().cost_mu;
+  const double rel = std::abs(mod.m().costs[0] - conv.m().costs[0]) / conv.m().costs[0];
   measured("Fig 3.4 max |lambda_x conv - mod|", dx, 0.15);
   measured("Fig 3.4 max |lambda_y conv - mod|", dy, 0.15);
   measured("Fig 3.4 int|mu| relative difference", rel, 0.05);
@@ -440,7 +440,7 @@ TEST(ThesisFig3_4, LawsNearlyCoincideWithinTheFigureAxes) {
     EXPECT_LE(f->max("u2"), 2.0);
     EXPECT_GE(f->min("zeta1"), -0.6);
     EXPECT_LE(f->max("zeta1"), 0.2);
-    EXPECT_LE(f->m().peak_psi, 1.2);
+    EXPECT_LE(f->max("psi_norm"), 1.2);
   }
 }
 
@@ -498,8 +498,8 @@ TEST(ThesisFig3_5, InitialThrustAndRollControl) {
 TEST(ThesisFig3_5, ModifiedLawConvergesFasterWithinTheFigureAxes) {
   const FigureRun conv = run_figure("fig3_5", {kConventional});
   const FigureRun mod = run_figure("fig3_5");
-  measured("Fig 3.5 int|mu| modified / conventional", mod.m().cost_mu / conv.m().cost_mu, 0.8);
-  EXPECT_LT(mod.m().cost_mu, 0.8 * conv.m().cost_mu);
+  measured("Fig 3.5 int|mu| modified / conventional", mod.m().costs[0] / conv.m().costs[0], 0.8);
+  EXPECT_LT(mod.m().costs[0], 0.8 * conv.m().costs[0]);
   ASSERT_TRUE(conv.m().settle_time && mod.m().settle_time);
   EXPECT_NEAR(*conv.m().settle_time, 8.630196, 1e-4);
   EXPECT_NEAR(*mod.m().settle_time, 6.414629, 1e-4);
@@ -521,7 +521,7 @@ TEST(ThesisFig3_5, ModifiedLawConvergesFasterWithinTheFigureAxes) {
     EXPECT_LE(f->m().peak_abs_u2, 2.0);
     EXPECT_GE(f->min("zeta1"), -2.0);
     EXPECT_LE(f->max("zeta1"), 0.5);
-    EXPECT_LE(f->m().peak_psi, 1.5);
+    EXPECT_LE(f->max("psi_norm"), 1.5);
   }
 }
 
@@ -563,7 +563,7 @@ TEST(ThesisFig3_8, RatioOneIsTheModifiedLaw) {
     for (std::size_t i = 0; i < w.rows(); ++i) d = std::max(d, std::abs(w.at(i, c) - m.at(i, c)));
   measured("Fig 3.8 ratio 1 vs modified law: max state/input difference", d, 1e-8);
   EXPECT_LT(d, 1e-8);
-  EXPECT_NEAR(w.m().cost_mu, m.m().cost_mu, 1e-8 * m.m().cost_mu);
+  EXPECT_NEAR(w.m().costs[0], m.m().costs[0], 1e-8 * m.m().costs[0]);
 }
 
 // [text] §3.4.2: "as the value of wx^2/wy^2 is increased, the vertical dynamics become more
@@ -606,7 +606,7 @@ TEST(ThesisFig3_8, LargerRatiosPerturbTheVerticalMoreAndUseLargerControls) {
   EXPECT_GT(r16.m().peak_abs_u2, 5 * r1.m().peak_abs_u2);
   EXPECT_GT(r16.m().peak_u1, r1.m().peak_u1);
   EXPECT_GT(r1.m().peak_u1, r0.m().peak_u1);
-  EXPECT_GT(r16.m().cost_u2, 5 * r1.m().cost_u2);
+  EXPECT_GT(r16.m().costs[2], 5 * r1.m().costs[2]);
   for (const FigureRun* f : {&r0, &r1, &r16}) {
     EXPECT_GE(f->min("lambda_x"), 0.0);
     EXPECT_LE(f->max("lambda_x"), 1.2);
@@ -665,13 +665,13 @@ TEST(ThesisFigures, CostsDoNotDependOnTheSamplePeriod) {
     }
     double worst = 0;
     for (std::size_t i = 1; i < m.size(); ++i) {
-      worst = std::max({worst, std::abs(m[i].cost_mu - m[0].cost_mu) / std::abs(m[0].cost_mu),
-                        std::abs(m[i].cost_u1 - m[0].cost_u1) / (1 + std::abs(m[0].cost_u1)),
-                        std::abs(m[i].cost_u2 - m[0].cost_u2) / std::abs(m[0].cost_u2)});
-      EXPECT_NEAR(m[i].cost_mu, m[0].cost_mu, 1e-12 * std::abs(m[0].cost_mu));
-      EXPECT_NEAR(m[i].cost_u1, m[0].cost_u1, 1e-12 * (1 + std::abs(m[0].cost_u1)));
-      EXPECT_NEAR(m[i].cost_u2, m[0].cost_u2, 1e-12 * std::abs(m[0].cost_u2));
-      EXPECT_NEAR(m[i].final_theta, m[0].final_theta, 1e-12);
+      worst = std::max({worst, std::abs(m[i].costs[0] - m[0].costs[0]) / std::abs(m[0].costs[0]),
+                        std::abs(m[i].costs[1] - m[0].costs[1]) / (1 + std::abs(m[0].costs[1])),
+                        std::abs(m[i].costs[2] - m[0].costs[2]) / std::abs(m[0].costs[2])});
+      EXPECT_NEAR(m[i].costs[0], m[0].costs[0], 1e-12 * std::abs(m[0].costs[0]));
+      EXPECT_NEAR(m[i].costs[1], m[0].costs[1], 1e-12 * (1 + std::abs(m[0].costs[1])));
+      EXPECT_NEAR(m[i].costs[2], m[0].costs[2], 1e-12 * std::abs(m[0].costs[2]));
+      EXPECT_NEAR(m[i].final_angle, m[0].final_angle, 1e-12);
     }
     measured(std::string(c.name) + ": costs, sample period 0.05 / 0.003 vs 0.01", worst, 1e-12);
   }
@@ -698,9 +698,9 @@ TEST(ThesisFigures, CostsConvergeWithTheTolerance) {
     tight.push_back({"simulation.atol", "1e-12"});
     const RunMetrics a = run_figure(c.figure, c.overrides).m();
     const RunMetrics b = run_figure(c.figure, tight).m();
-    const double e_mu = std::abs(a.cost_mu - b.cost_mu) / std::abs(b.cost_mu);
-    const double e_u1 = std::abs(a.cost_u1 - b.cost_u1) / std::abs(b.cost_u1);
-    const double e_u2 = std::abs(a.cost_u2 - b.cost_u2) / std::abs(b.cost_u2);
+    const double e_mu = std::abs(a.costs[0] - b.costs[0]) / std::abs(b.costs[0]);
+    const double e_u1 = std::abs(a.costs[1] - b.costs[1]) / std::abs(b.costs[1]);
+    const double e_u2 = std::abs(a.costs[2] - b.costs[2]) / std::abs(b.costs[2]);
     measured(std::string(c.name) + ": int|mu| 1e-9 vs 1e-12, relative", e_mu, 1e-6);
     measured(std::string(c.name) + ": int(|u1|-g) 1e-9 vs 1e-12, relative", e_u1, 1e-6);
     measured(std::string(c.name) + ": int|u2| 1e-9 vs 1e-12, relative", e_u2, 5e-6);

@@ -17,7 +17,7 @@
 #include "aero/aero_config.hpp"
 #include "aero/aero_model_file.hpp"
 #include "registry/registry.hpp"
-#include "registry/vtol6_registry.hpp"
+#include "registry/registry.hpp"
 #include "scenario/scenario.hpp"
 #include "vtolkit/aero/aero_vtol6.hpp"
 #include "vtolkit/aero/cylinder_vehicle.hpp"
@@ -149,7 +149,8 @@ TEST(AeroScenario, FirstOrderInWindRecordsTheDragAndPushesTheCg) {
   const Scenario s0 = load_scenario_text(kScenario, "<test>", {{"model.aero.type", "none"}, {"model.aero.wind", "{}"}});
   EXPECT_FALSE(s0.model.aero);
   const RunResult r0 = run_scenario(s0, true);
-  EXPECT_EQ(r0.series.columns, vtol6_columns());
+  EXPECT_EQ(r0.series.columns, run_columns(s0));
+  EXPECT_EQ(r.series.columns.size(), r0.series.columns.size() + aero_columns().size());  // the drag columns
   const std::size_t last = r.series.rows() - 1;
   const double t = r.series.at(last, 0);
   const double dx = r.series.at(last, cx) - r0.series.at(last, r0.series.column("x"));

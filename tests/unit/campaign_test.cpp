@@ -796,7 +796,7 @@ TEST(ScenarioNumbers6dof, PvtolKeysStillSetThePvtolState) {
   EXPECT_EQ(s.model.epsilon, 0.2);
   EXPECT_NE(set_scenario_number(s, "model.epsilon", -0.1).find("outside the range"), std::string::npos);
   EXPECT_EQ(set_scenario_number(s, "controller.gains.c11", 1.5), "");
-  EXPECT_EQ(s.controller.c11, 1.5);
+  EXPECT_EQ(s.controller.number("gains.c11"), 1.5);
   // the 6DOF keys do not apply to the PVTOL, and create nothing
   for (const char* key : {"initial_state.z", "initial_state.lambda_z", "initial_state.qw",
                           "initial_state.roll", "initial_state.omega_x", "model.mass",

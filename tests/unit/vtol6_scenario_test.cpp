@@ -9,7 +9,7 @@
 
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
-#include "registry/vtol6_registry.hpp"
+#include "registry/registry.hpp"
 #include "scenario/scenario.hpp"
 
 namespace {
@@ -42,10 +42,11 @@ TEST(Vtol6Scenario, ParsesWithTableDefaults) {
   EXPECT_EQ(s.model.rigid_body->mass, 1.5);
   EXPECT_EQ(s.model.rigid_body->Iyy, 0.04);
   EXPECT_EQ(s.model.rigid_body->quaternion_gain, 1.0);
-  ASSERT_TRUE(s.controller.feedback_linearisation);
-  EXPECT_EQ(s.controller.feedback_linearisation->target[2], 3.0);
-  EXPECT_EQ(s.controller.feedback_linearisation->target_yaw, 0.5);
-  EXPECT_EQ(s.controller.feedback_linearisation->yaw, "linearise");
+  EXPECT_EQ(s.controller.type, "feedback-linearisation");
+  EXPECT_EQ(s.controller.number("target.z"), 3.0);
+  EXPECT_EQ(s.controller.number("target.yaw"), 0.5);
+  EXPECT_EQ(s.controller.text("yaw"), "linearise");
+  EXPECT_EQ(s.controller.number("gains.kp"), 1.0);  // the registry's default
   ASSERT_TRUE(s.initial_state.rigid_body);
   EXPECT_EQ(s.initial_state.rigid_body->coordinates, Coordinates::centre_of_gravity);
   EXPECT_EQ(s.initial_state.rigid_body->euler[2], 0.4);
@@ -140,8 +141,11 @@ TEST(Vtol6Scenario, RunsWithTheColumnsItDeclares) {
   const Scenario s = load_scenario_text(kVtol6, "test.yaml");
   const RunResult r = run_scenario(s);
   ASSERT_EQ(r.report.status, RunStatus::ok);
-  EXPECT_EQ(r.series.columns, vtol6_columns());
-  EXPECT_EQ(run_columns(s), vtol6_columns());
+  // the plant's columns, then the controller's diagnostics
+  std::vector<std::string> expected = plant_entry("vtol6").state_columns;
+  for (const char* c : {"ax_cmd", "ay_cmd", "az_cmd", "yaw_error"}) expected.push_back(c);
+  EXPECT_EQ(r.series.columns, expected);
+  EXPECT_EQ(run_columns(s), expected);
   EXPECT_EQ(r.series.rows(), 101u);
   // the outputs move towards the target on the linear response; yaw too
   const std::size_t last = r.series.rows() - 1;
@@ -151,7 +155,7 @@ TEST(Vtol6Scenario, RunsWithTheColumnsItDeclares) {
   const double w = r.series.at(last, r.series.column("qw")), x = r.series.at(last, r.series.column("qx")),
                y = r.series.at(last, r.series.column("qy")), z = r.series.at(last, r.series.column("qz"));
   EXPECT_NEAR(w * w + x * x + y * y + z * z, 1.0, 1e-12);
-  EXPECT_GT(r.metrics.cost_mu, 0.0);
+  EXPECT_GT(r.metric_or_nan("cost_mu"), 0.0);
 
   // the PVTOL with eps > 0
   const Scenario p = load_scenario_text(
@@ -160,8 +164,10 @@ TEST(Vtol6Scenario, RunsWithTheColumnsItDeclares) {
       "p.yaml");
   const RunResult rp = run_scenario(p);
   ASSERT_EQ(rp.report.status, RunStatus::ok);
-  EXPECT_EQ(rp.series.columns, pvtol_feedback_columns());
-  EXPECT_EQ(run_columns(p), pvtol_feedback_columns());
+  std::vector<std::string> expected_p = plant_entry("pvtol").state_columns;
+  for (const char* c : {"ax_cmd", "ay_cmd"}) expected_p.push_back(c);
+  EXPECT_EQ(rp.series.columns, expected_p);
+  EXPECT_EQ(run_columns(p), expected_p);
   const std::size_t lp = rp.series.rows() - 1;
   EXPECT_NEAR(rp.series.at(lp, rp.series.column("x")), 0.5, 1e-7);  // held
   EXPECT_GT(std::abs(rp.series.at(lp, rp.series.column("theta"))), 0.5);  // fell: theta'' = (g/eps) sin theta

@@ -97,6 +97,20 @@ struct ClosedLoop {
     else return m.advanced(out.memory_rate, dt);
   }
 
+  /// The plant's control point at augmented state x (plants that have one: the PVTOL).
+  auto control_point(const State& x) const noexcept
+    requires requires(const P& p, const Kinematics& k) { p.control_point(k); }
+  {
+    return plant.control_point(kinematics(x));
+  }
+  /// The plant's control-point error norm (the PVTOL's |mu|, against the origin by default).
+  template <class Point>
+  static S mu_norm(const Point& p) noexcept
+    requires requires { P::mu_norm(p); }
+  {
+    return P::mu_norm(p);
+  }
+
   /// What the sampled metrics read at augmented state x and time t with output `out` applied.
   PlantSample sample(S t, const State& x, const Output& out) const noexcept {
     return plant.sample(kinematics(x), out.plant_input(), reference(t));
