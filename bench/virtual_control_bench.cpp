@@ -10,6 +10,7 @@
 #include <array>
 #include <random>
 
+#include "registry/cascade_registration.hpp"
 #include "registry/registry.hpp"
 #include "vtolkit/control/any_thrust_law.hpp"
 #include "vtolkit/control/any_virtual_control.hpp"
@@ -59,10 +60,12 @@ BENCHMARK(BM_VirtualControl<SaturatedVirtualControl<double>>);
 BENCHMARK(BM_VirtualControl<DynamicVirtualControl<double>>);
 
 void BM_AnyVirtualControl(benchmark::State& st) {
-  app::ControllerConfig cfg;
-  cfg.thrust_law = "conventional";
-  cfg.virtual_control = st.range(0) == 0 ? "plain" : st.range(0) == 1 ? "saturated" : "dynamic";
-  const app::PvtolCascade c = app::make_pvtol_cascade(cfg, app::ModelConfig{});
+  const char* vc = st.range(0) == 0 ? "plain" : st.range(0) == 1 ? "saturated" : "dynamic";
+  const app::Scenario sc = app::load_scenario_text(
+      std::string("model: {type: pvtol}\ncontroller: {type: cascade, thrust_law: conventional, virtual_control: ") +
+          vc + "}\ninitial_state: {}\nsimulation: {duration: 1}\n",
+      "<bench>");
+  const app::PvtolCascade c = app::make_pvtol_cascade(sc);
   const auto xs = samples();
   std::size_t i = 0;
   for (auto _ : st) {
@@ -72,7 +75,7 @@ void BM_AnyVirtualControl(benchmark::State& st) {
     auto out = c.compute(s.p, mem);
     benchmark::DoNotOptimize(out.u2);
   }
-  st.SetLabel(cfg.virtual_control);
+  st.SetLabel(vc);
 }
 BENCHMARK(BM_AnyVirtualControl)->Arg(0)->Arg(1)->Arg(2);
 
@@ -84,7 +87,7 @@ void BM_Fig4_2(benchmark::State& st) {
   app::RunResult r;
   for (auto _ : st) {
     r = app::run_scenario(s, false);
-    benchmark::DoNotOptimize(r.metrics.cost_u2);
+    benchmark::DoNotOptimize(r.metrics.costs[2]);
   }
   st.counters["steps"] = double(r.report.steps);
   st.counters["rhs_evals"] = double(r.report.rhs_evaluations);

@@ -203,7 +203,7 @@ int cmd_list() {
     if (c.section == "model") {  // the plant's metrics and columns (the same for every controller)
       const PlantEntry& plant = plant_entry(c.name);
       std::cout << "  metrics (every controller on this model is measured by these):\n";
-      for (const auto& m : plant.metrics) std::cout << "    " << m.name << " [" << m.unit << "]: " << m.definition << "\n";
+      for (const auto& m : plant.metrics) std::cout << "  - " << m.name << " [" << m.unit << "]: " << m.definition << "\n";
       std::cout << "  CSV columns of every run on it (then the controller's diagnostics";
       if (is_rigid_body_model(c.name)) std::cout << ", then the drag columns with model.aero";
       std::cout << "):\n";

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "aero/aero_config.hpp"
 #include "campaign/campaign.hpp"
 #include "io/atomic_file.hpp"
 #include "io/run_output.hpp"
@@ -37,7 +38,6 @@ using namespace vtolkit::app;
 
 namespace {
 
-using Memory = PvtolCascade::Memory;
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 /// The scenario named by (kind, text): kind "file" reads the file `text` (errors name it as the
@@ -59,57 +59,79 @@ Scenario load_without_gil(const std::string& kind, const std::string& text,
   return load(kind, text, source, sets);
 }
 
-/// The typed, validated configuration (defaults filled in) as nested dicts.
+/// Set `value` at the dotted `key` of nested dicts ("gains.c11" -> d["gains"]["c11"]).
+void set_nested(py::dict d, const std::string& key, py::object value) {
+  std::size_t start = 0;
+  for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', start)) {
+    const std::string part = key.substr(start, dot - start);
+    if (!d.contains(part.c_str())) d[part.c_str()] = py::dict();
+    d = d[part.c_str()].cast<py::dict>();
+    start = dot + 1;
+  }
+  d[key.substr(start).c_str()] = value;
+}
+
+/// The typed, validated configuration (defaults filled in) as nested dicts: every parameter the
+/// registry declares for the scenario's controller and model, the initial state in the model's
+/// coordinates.
 py::dict config_dict(const Scenario& s) {
-  py::dict model, controller, gains, initial, simulation, out;
+  py::dict model, controller, initial, simulation, out;
   model["type"] = s.model.type;
   model["gravity"] = s.model.gravity;
-  model["epsilon"] = s.model.epsilon;
-
-  const auto& c = s.controller;
-  controller["type"] = c.type;
-  controller["thrust_law"] = c.thrust_law;
-  controller["weight_ratio"] = c.weight_ratio;
-  controller["virtual_control"] = c.virtual_control;
-  controller["b0"] = c.b0;
-  controller["saturation"] = c.saturation;
-  controller["c0"] = c.c0;
-  controller["D1"] = c.D1;
-  controller["D2"] = c.D2;
-  controller["K"] = c.K;
-  controller["repulsion"] = c.repulsion;
-  controller["deflection"] = c.deflection;
-  gains["c11"] = c.c11;
-  gains["c12"] = c.c12;
-  gains["c21"] = c.c21;
-  gains["c22"] = c.c22;
-  gains["d1"] = c.d1;
-  gains["d2"] = c.d2;
-  controller["gains"] = gains;
-  controller["epsilon"] = c.epsilon.value_or(s.model.epsilon);  // as the registry resolves it
-  controller["gravity"] = c.gravity.value_or(s.model.gravity);
-  if (c.cascade6) {  // the 6DOF cascade (Chapter 5)
-    const auto& c6 = *c.cascade6;
-    controller["attitude_error"] = c6.attitude_error;
-    controller["yaw_damping"] = c6.yaw_damping;
-    py::dict ref;
-    ref["type"] = c6.reference;
-    ref["position"] = c6.position;
-    ref["to"] = c6.to;
-    ref["time"] = c6.time;
-    ref["centre"] = c6.centre;
-    ref["radius"] = c6.radius;
-    ref["rate"] = c6.rate;
-    ref["phase"] = c6.phase;
-    ref["climb"] = c6.climb;
-    controller["reference"] = ref;
+  if (s.model.rigid_body) {
+    const auto& rb = *s.model.rigid_body;
+    model["mass"] = rb.mass;
+    py::dict inertia;
+    inertia["xx"] = rb.Ixx;
+    inertia["yy"] = rb.Iyy;
+    inertia["zz"] = rb.Izz;
+    model["inertia"] = inertia;
+    model["eccentricity"] = rb.eccentricity;
+    model["quaternion_gain"] = rb.quaternion_gain;
+    model["aero"] = s.model.aero && s.model.aero->enabled() ? s.model.aero->type : std::string("none");
+  } else {
+    model["epsilon"] = s.model.epsilon;
   }
 
-  const bool cg = s.initial_state.coordinates == Coordinates::centre_of_gravity;
-  initial["coordinates"] = cg ? "centre_of_gravity" : "control_point";
-  const char* const cp_names[] = {"lambda_x", "sigma_x", "lambda_y", "sigma_y", "theta", "omega"};
-  const char* const cg_names[] = {"x", "vx", "y", "vy", "theta", "omega"};
-  for (std::size_t i = 0; i < 6; ++i) initial[cg ? cg_names[i] : cp_names[i]] = s.initial_state.values[i];
+  controller["type"] = s.controller.type;
+  for (const auto& [key, v] : s.controller.values) {
+    switch (v.kind) {
+      case ParamKind::number:
+      case ParamKind::integer: set_nested(controller, key, py::float_(v.number)); break;
+      case ParamKind::boolean: set_nested(controller, key, py::bool_(v.flag)); break;
+      default: set_nested(controller, key, py::str(v.text)); break;
+    }
+  }
+
+  if (const auto& rb = s.initial_state.rigid_body) {
+    const bool cg = rb->coordinates == Coordinates::centre_of_gravity;
+    initial["coordinates"] = cg ? "centre_of_gravity" : "control_point";
+    const char* const p[] = {"x", "y", "z"};
+    const char* const v[] = {"vx", "vy", "vz"};
+    const char* const lp[] = {"lambda_x", "lambda_y", "lambda_z"};
+    const char* const lv[] = {"sigma_x", "sigma_y", "sigma_z"};
+    for (int i = 0; i < 3; ++i) {
+      initial[cg ? p[i] : lp[i]] = rb->position[i];
+      initial[cg ? v[i] : lv[i]] = rb->velocity[i];
+    }
+    if (rb->quaternion_given) {
+      const char* const q[] = {"qw", "qx", "qy", "qz"};
+      for (int i = 0; i < 4; ++i) initial[q[i]] = rb->quaternion[i];
+    } else {
+      initial["roll"] = rb->euler[0];
+      initial["pitch"] = rb->euler[1];
+      initial["yaw"] = rb->euler[2];
+    }
+    initial["omega_x"] = rb->body_rate[0];
+    initial["omega_y"] = rb->body_rate[1];
+    initial["omega_z"] = rb->body_rate[2];
+  } else {
+    const bool cg = s.initial_state.coordinates == Coordinates::centre_of_gravity;
+    initial["coordinates"] = cg ? "centre_of_gravity" : "control_point";
+    const char* const cp_names[] = {"lambda_x", "sigma_x", "lambda_y", "sigma_y", "theta", "omega"};
+    const char* const cg_names[] = {"x", "vx", "y", "vy", "theta", "omega"};
+    for (std::size_t i = 0; i < 6; ++i) initial[cg ? cg_names[i] : cp_names[i]] = s.initial_state.values[i];
+  }
 
   const auto& o = s.simulation.options;
   simulation["duration"] = o.duration;
@@ -185,130 +207,63 @@ py::array_t<double> new_rows(py::ssize_t count, bool single, py::ssize_t n) {
 PvtolState<double> cg_state(const double* v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
 ControlPointState<double> cp_state(const double* v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
 
-/// One step of the registry's PVTOL cascade, for users who write their own loop.
-/// The 6DOF cascade (Chapter 5) of a scenario, one evaluation at a time (registry evaluate_cascade6).
-struct Cascade6Evaluator {
-  Scenario scenario;
-
-  py::dict compute(const py::object& state, const py::object& memory, double t) const {
-    const Rows s = rows_of(state, 13, "state");
-    if (!s.single) throw py::value_error("state: expected one state of shape (13,)");
-    const double* v = s.row(0);
-    RigidBodyState<double> st = RigidBodyState<double>::read(v);
-    DynamicMemory6<double> m{};
-    if (!memory.is_none()) {
-      const Rows mr = rows_of(memory, 6, "memory");
-      if (!mr.single) throw py::value_error("memory: expected one memory vector of 6");
-      m = DynamicMemory6<double>::read(mr.row(0));
-    }
-    Cascade6Evaluation e;
-    {
-      py::gil_scoped_release nogil;
-      e = evaluate_cascade6(scenario, st, m, t);
-    }
-    const auto& o = e.out;
-    const auto& d = o.diag;
-    auto vec3 = [](const Vec3<double>& x) {
-      py::array_t<double> a(3);
-      for (int i = 0; i < 3; ++i) a.mutable_at(i) = x[i];
-      return a;
-    };
-    py::dict r;
-    r["T_z"] = o.input.thrust;
-    r["T_x"] = o.Tx;
-    r["T_y"] = o.Ty;
-    r["tau"] = vec3(o.input.torque);
-    r["tau_z"] = o.input.torque.z();
-    r["T_bar"] = d.T_bar;
-    r["T_bar_dot"] = d.T_bar_dot;
-    r["k1"] = d.k1;
-    r["a_d"] = vec3(d.a_d);
-    r["a_d_dot"] = vec3(d.a_d_dot);
-    r["r3d"] = vec3(d.r3d);
-    r["psi"] = vec3(d.psi);
-    r["psi_norm"] = d.psi_norm;
-    r["mu_norm"] = d.mu_norm;
-    r["error_angle"] = d.attitude.error_angle;
-    r["zeta1"] = d.attitude.zeta1;
-    r["zeta2"] = d.attitude.zeta2;
-    r["zeta1_dot"] = d.attitude.zeta1_dot;
-    r["zeta2_dot"] = d.attitude.zeta2_dot;
-    r["lyapunov"] = d.attitude.lyapunov;
-    r["reference"] = vec3(d.reference.p);
-    r["singular"] = o.singular;
-    py::array_t<double> mem(e.memory_size), rate(e.memory_size);
-    if (e.memory_size) {
-      m.write(mem.mutable_data());
-      o.memory_rate.write(rate.mutable_data());
-    }
-    r["memory"] = mem;
-    r["memory_rate"] = rate;
-    return r;
-  }
-};
-
+/// Any registered controller of a scenario, one evaluation at a time (the registry's
+/// ControllerInstance: the object `vtolkit run` integrates, with its float twin).
 struct Controller {
   Scenario scenario;
-  PvtolCascade law;
+  std::shared_ptr<ControllerInstance> c;
 
-  ControlPointState<double> control_point(const double* v, bool at_control_point) const {
-    return at_control_point ? cp_state(v) : to_control_point(cg_state(v), law.epsilon);
+  std::vector<double> vec(const py::object& obj, std::size_t n, const char* what) const {
+    const Rows r = rows_of(obj, static_cast<py::ssize_t>(n), what);
+    if (!r.single) throw py::value_error(std::string(what) + ": expected one vector of " + std::to_string(n));
+    return std::vector<double>(r.row(0), r.row(0) + n);
+  }
+  std::vector<double> memory_of(const py::object& memory, double t, const std::vector<double>& x) const {
+    if (memory.is_none()) return c->initial_memory(t, x);
+    if (c->memory_size() == 0) {
+      const Array a = Array::ensure(memory);
+      if (a && a.size() == 0) return {};
+    }
+    return vec(memory, c->memory_size(), "memory");
   }
 
-  py::array_t<double> initial_memory(const py::object& state, bool at_control_point) const {
-    const Rows s = rows_of(state, 6, "state");
-    if (!s.single) throw py::value_error("state: expected one state of shape (6,)");
-    const Memory m = law.initial_memory(control_point(s.row(0), at_control_point));
-    py::array_t<double> out(Memory::size);
-    m.write(out.mutable_data());
+  py::array_t<double> initial_memory(const py::object& state, double t) const {
+    const auto x = vec(state, c->state_names().size(), "state");
+    const auto m = c->initial_memory(t, x);
+    py::array_t<double> out(static_cast<py::ssize_t>(m.size()));
+    std::copy(m.begin(), m.end(), out.mutable_data());
     return out;
   }
 
-  py::dict compute(const py::object& state, const py::object& memory, bool at_control_point) const {
-    const Rows s = rows_of(state, 6, "state");
-    if (!s.single) throw py::value_error("state: expected one state of shape (6,)");
-    Memory m;
-    if (memory.is_none()) {
-      m = law.initial_memory(control_point(s.row(0), at_control_point));
-    } else {
-      const Rows mr = rows_of(memory, Memory::size, "memory");
-      if (!mr.single) throw py::value_error("memory: expected one memory vector");
-      m = Memory::read(mr.row(0));
-    }
-    // The same overloads the closed loop calls (CG input converts with the controller's epsilon).
-    const PvtolCascade::Output o =
-        at_control_point ? law.compute(cp_state(s.row(0)), m) : law.compute(cg_state(s.row(0)), m);
-    const auto& d = o.diag;
-    auto vec2 = [](const Vec2<double>& v) {
-      py::array_t<double> a(2);
-      a.mutable_at(0) = v.x();
-      a.mutable_at(1) = v.y();
-      return a;
-    };
-    py::array_t<double> mem(Memory::size), rate(Memory::size);
-    m.write(mem.mutable_data());
-    o.memory_rate.write(rate.mutable_data());
+  py::dict compute(const py::object& state, const py::object& memory, double t, bool in_float) const {
+    const auto x = vec(state, c->state_names().size(), "state");
+    const auto m = memory_of(memory, t, x);
     py::dict r;
-    r["u1"] = o.u1;
-    r["u2"] = o.u2;
-    r["u1_bar"] = d.u1_bar;
-    r["u1_bar_dot"] = d.u1_bar_dot;
-    r["k1"] = d.k1;
-    r["k1_dot"] = d.k1_dot;
-    r["k2"] = d.k2;
-    r["k2_dot"] = d.k2_dot;
-    r["k2_ddot"] = d.k2_ddot;
-    r["zeta1"] = d.zeta1;
-    r["zeta2"] = d.zeta2;
-    r["psi_norm"] = d.psi_norm;
-    r["psi"] = vec2(d.psi);
-    r["a_d"] = vec2(d.a_d);
-    r["ad_x"] = d.a_d.x();
-    r["ad_y"] = d.a_d.y();
-    r["a_d_dot"] = vec2(d.a_d_dot);
-    r["singular"] = o.singular;
+    if (in_float) {
+      std::vector<double> u;
+      {
+        py::gil_scoped_release nogil;
+        u = c->evaluate_float(t, x, m);
+      }
+      const auto in = c->input_names();
+      for (std::size_t i = 0; i < in.size(); ++i) r[in[i].c_str()] = u[i];
+      return r;
+    }
+    ControllerEvaluation e;
+    {
+      py::gil_scoped_release nogil;
+      e = c->evaluate(t, x, m);
+    }
+    const auto in = c->input_names(), dn = c->diagnostic_names();
+    for (std::size_t i = 0; i < in.size(); ++i) r[in[i].c_str()] = e.input[i];
+    for (std::size_t i = 0; i < dn.size(); ++i) r[dn[i].c_str()] = e.diagnostics[i];
+    py::array_t<double> mem(static_cast<py::ssize_t>(m.size())), rate(static_cast<py::ssize_t>(m.size()));
+    std::copy(m.begin(), m.end(), mem.mutable_data());
+    std::copy(e.memory_rate.begin(), e.memory_rate.end(), rate.mutable_data());
     r["memory"] = mem;
     r["memory_rate"] = rate;
+    r["singular"] = e.singular;
+    r["finite"] = e.finite;
     return r;
   }
 };
@@ -386,6 +341,7 @@ py::list components() {
       d["units"] = p.units;
       d["meaning"] = p.meaning;
       d["choices"] = p.choices;
+      d["models"] = p.plants;
       if (p.kind == ParamKind::number || p.kind == ParamKind::integer) {
         d["min"] = p.min > -1e299 ? py::object(py::float_(p.min)) : py::object(py::none());
         d["max"] = p.max < 1e299 ? py::object(py::float_(p.max)) : py::object(py::none());
@@ -396,6 +352,7 @@ py::list components() {
     py::dict d;
     d["section"] = c.section;
     d["name"] = c.name;
+    d["models"] = c.models;
     d["summary"] = c.summary;
     d["thesis"] = c.thesis;
     d["params"] = params;
@@ -529,44 +486,26 @@ PYBIND11_MODULE(_core, m) {
       "Load a scenario (kind 'file' or 'text', overrides as CLI --set strings) and run it with the "
       "registry's run_scenario, without the GIL.");
 
-  py::class_<Cascade6Evaluator, std::shared_ptr<Cascade6Evaluator>>(
-      m, "Cascade6Controller", "The registry's 6DOF cascade controller (Chapter 5)")
-      .def(py::init([](const std::string& kind, const std::string& text, const std::string& source,
-                       const std::vector<std::string>& sets) {
-             auto c = std::make_shared<Cascade6Evaluator>();
-             c->scenario = load_without_gil(kind, text, source, sets);
-             if (!is_cascade6_run(c->scenario))
-               throw py::value_error(c->scenario.source + ": not a 6DOF cascade scenario (controller.type cascade on "
-                                     "model.type symmetric-vtol; model is " + c->scenario.model.type +
-                                     ", controller " + c->scenario.controller.type + ")");
-             return c;
-           }),
-           py::arg("kind"), py::arg("text"), py::arg("source"), py::arg("sets"))
-      .def("compute", &Cascade6Evaluator::compute, py::arg("state"), py::arg("memory") = py::none(),
-           py::arg("t") = 0.0)
-      .def_property_readonly("config", [](const Cascade6Evaluator& c) { return config_dict(c.scenario); })
-      .def_property_readonly("memory_size", [](const Cascade6Evaluator& c) {
-        return c.scenario.controller.virtual_control == "dynamic" ? 6 : 0;
-      });
-
   py::class_<Controller, std::shared_ptr<Controller>>(m, "Controller",
-                                                      "The registry's PVTOL cascade controller")
+                                                      "Any registered controller of a scenario, step by step")
       .def(py::init([](const std::string& kind, const std::string& text, const std::string& source,
                        const std::vector<std::string>& sets) {
              auto c = std::make_shared<Controller>();
              c->scenario = load_without_gil(kind, text, source, sets);
-             c->law = make_pvtol_cascade(c->scenario.controller, c->scenario.model);
+             c->c = std::shared_ptr<ControllerInstance>(make_controller(c->scenario));
              return c;
            }),
            py::arg("kind"), py::arg("text"), py::arg("source"), py::arg("sets"))
-      .def("compute", &Controller::compute, py::arg("state"), py::arg("memory") = py::none(),
-           py::arg("control_point") = false)
-      .def("initial_memory", &Controller::initial_memory, py::arg("state"),
-           py::arg("control_point") = false)
+      .def("compute", &Controller::compute, py::arg("state"), py::arg("memory") = py::none(), py::arg("t") = 0.0,
+           py::arg("float") = false)
+      .def("initial_memory", &Controller::initial_memory, py::arg("state"), py::arg("t") = 0.0)
       .def_property_readonly("config", [](const Controller& c) { return config_dict(c.scenario); })
-      .def_property_readonly("gravity", [](const Controller& c) { return c.law.gravity; })
-      .def_property_readonly("epsilon", [](const Controller& c) { return c.law.epsilon; })
-      .def_property_readonly_static("memory_size", [](py::object) { return Memory::size; });
+      .def_property_readonly("state_names", [](const Controller& c) { return c.c->state_names(); })
+      .def_property_readonly("input_names", [](const Controller& c) { return c.c->input_names(); })
+      .def_property_readonly("diagnostic_names", [](const Controller& c) { return c.c->diagnostic_names(); })
+      .def_property_readonly("memory_names", [](const Controller& c) { return c.c->memory_names(); })
+      .def_property_readonly("memory_size", [](const Controller& c) { return c.c->memory_size(); })
+      .def_property_readonly("initial_state", [](const Controller& c) { return c.c->scenario_initial_state(); });
 
   py::class_<Model, std::shared_ptr<Model>>(m, "Model", "The registry's PVTOL model")
       .def(py::init([](const std::string& kind, const std::string& text, const std::string& source,
@@ -592,6 +531,29 @@ PYBIND11_MODULE(_core, m) {
         py::arg("threads"), py::arg("resume"), py::arg("progress"), py::arg("stop"),
         "Run (or resume) a campaign file with the campaign engine of `vtolkit mc`, without the GIL");
   m.def("components", &components, "The parameter table `vtolkit list` prints");
+  m.def(
+      "controllers",
+      [] {
+        py::list l;
+        for (const auto& e : controller_registry()) {
+          py::dict d;
+          d["name"] = e.name;
+          d["plants"] = e.plants;
+          d["summary"] = e.summary;
+          d["thesis"] = e.thesis;
+          l.append(d);
+        }
+        return l;
+      },
+      "Every registered controller: name, the plants it runs on, summary, thesis reference");
+  m.def(
+      "plant_metrics",
+      [](const std::string& model) {
+        py::list l;
+        for (const auto& mspec : plant_entry(model).metrics) l.append(py::make_tuple(mspec.name, mspec.unit, mspec.definition));
+        return l;
+      },
+      py::arg("model"), "(name, unit, definition) of every metric of a model type, in runs.csv order");
   m.def("columns",
         [](const std::string& kind, const std::string& text, const std::string& source,
            const std::vector<std::string>& sets) {

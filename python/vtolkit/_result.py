@@ -40,7 +40,9 @@ class Result:
     def _default_label(self):
         c = self.config["controller"]
         name = self.config["name"] or self.config["source"]
-        part = c["thrust_law"] if c["virtual_control"] == "plain" else \
+        if "thrust_law" not in c:  # a controller without the cascade's parts: its type
+            return f"{name} ({c['type']})"
+        part = c["thrust_law"] if c.get("virtual_control", "plain") == "plain" else \
             f"{c['thrust_law']}, {c['virtual_control']}"
         return f"{name} ({part})"
 

@@ -9,7 +9,7 @@ from . import _scenario
 CG_NAMES = ("x", "vx", "y", "vy", "theta", "omega")
 CONTROL_POINT_NAMES = ("lambda_x", "sigma_x", "lambda_y", "sigma_y", "theta", "omega")
 INPUT_NAMES = ("u1", "u2")
-MEMORY_NAMES = ("k2_ref", "delta_x", "delta_y", "delta_dot_x", "delta_dot_y")
+MEMORY_NAMES = ("k2_ref", "delta_x", "delta_y", "delta_dot_x", "delta_dot_y")  # the PVTOL cascade with added dynamics
 
 _COORDINATES = {"centre_of_gravity": False, "cg": False, "center_of_gravity": False,
                 "control_point": True, "cp": True}

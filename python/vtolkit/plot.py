@@ -159,8 +159,8 @@ def _new_figure(fig, **kwargs):
 
 
 def _gravity(run, default=1.0):
-    if run.config is not None:
-        return float(run.config["controller"]["gravity"])
+    if run.config is not None:  # the controller's g if it has one, else the model's
+        return float(run.config["controller"].get("gravity", run.config["model"]["gravity"]))
     return default
 
 
@@ -443,9 +443,9 @@ def virtual_control_plane(results, *, c0=None, b0=None, gravity=None, tmax=None,
         if run.config is None:
             continue
         c = run.config["controller"]
-        if c0 is None and c["virtual_control"] == "dynamic" and c["c0"] not in circles:
+        if c0 is None and c.get("virtual_control") == "dynamic" and c["c0"] not in circles:
             circles.append(float(c["c0"]))
-        if b0 is None and c["virtual_control"] == "saturated" and c["b0"] not in bounds:
+        if b0 is None and c.get("virtual_control") == "saturated" and c["b0"] not in bounds:
             bounds.append(float(c["b0"]))
 
     if ax is None:

@@ -230,7 +230,7 @@ runs: {runs}
 seed: {seed}
 sampling:
   - {{type: thesis-3.64{reading}}}
-{more}metrics: [initial_u1, min_u1, cost_mu, peak_psi]
+{more}metrics: [initial_u1, min_u1, cost_mu, peak_error_cg]
 """
 # epsilon ~ N(0.02, 0.01^2): P(epsilon < 0) = Phi(-2) = 2.28%, those runs are `invalid`
 MORE_SAMPLERS = """  - {type: normal, key: model.epsilon, mean: 0.02, std: 0.01}
@@ -512,7 +512,7 @@ def test_large_campaign_statistics_with_ties(sampled):
     for reading in ("radius-angle", "area"):
         s = sampled[reading]
         st = summary(s["dir"])["statistics"]["controllers"]["c"]["metrics"]
-        for m in ("initial_u1", "min_u1", "cost_mu", "peak_psi"):
+        for m in ("initial_u1", "min_u1", "cost_mu", "peak_error_cg"):
             check_controller_statistics(s["rows"], "c", m, st[m])
     zeros = int(np.sum(sampled["area"]["cols"]["initial_u1"] == 0))
     assert zeros > 4096

@@ -48,8 +48,9 @@ def test_scenario_runs_and_its_columns_are_consistent(name, tmp_path):
     assert d["mu_norm"][-1] < 0.05  # settled by the end
     assert d["mu_norm"][0] > 0.5
     # the summary names the 6DOF metrics, not the PVTOL's
-    assert "int(|Tz|/m-g)dt" in r.stdout and "final tilt" in r.stdout, r.stdout
-    assert "roll turns" not in r.stdout and "int(|u1|-g)dt" not in r.stdout
+    # the rigid-body plant's metrics, with their units (the PVTOL's roll turns are not among them)
+    assert "cost_u1" in r.stdout and "[m/s]" in r.stdout and "final_tilt" in r.stdout, r.stdout
+    assert "turns" not in r.stdout and "final_theta" not in r.stdout
 
 
 def test_cascade_in_wind_settles_at_a_plant_equilibrium(tmp_path):
@@ -69,8 +70,8 @@ def test_cascade_in_wind_settles_at_a_plant_equilibrium(tmp_path):
 
 
 @pytest.mark.parametrize("model, key, value, expected", [
-    ("pvtol", "controller.attitude_error", "sphere", "applies to the 6DOF cascade only"),
-    ("6dof", "controller.epsilon", "0.1", "applies to the PVTOL only"),
+    ("pvtol", "controller.attitude_error", "sphere", "applies to model.type symmetric-vtol only, not pvtol"),
+    ("6dof", "controller.epsilon", "0.1", "applies to model.type pvtol only, not symmetric-vtol"),
     ("6dof", "controller.deflection", "thesis-raw", "3D h2 is continuous"),
     ("6dof", "controller.reference.radius", "2", "does not apply to reference.type constant"),
     ("6dof", "controller.attitude_error", "euler", "expected one of: angles, sphere"),

@@ -40,6 +40,24 @@ def listed_components(text: str) -> dict[tuple[str, str], set[str]]:
     return components
 
 
+def plant_restricted_keys(text: str) -> dict[tuple[str, str], dict[str, set[str]]]:
+    """{(section, component): {key: model types}} for the parameters `vtolkit list` marks
+    "(model.type M1 | M2 only)": the keys that apply to some of the component's models only."""
+    out: dict[tuple[str, str], dict[str, set[str]]] = {}
+    current = None
+    for line in text.splitlines():
+        if line and not line.startswith((" ", "CSV", "Scenario")):
+            section, _, rest = line.partition(":")
+            rest = rest.strip()
+            name = rest.split()[1] if rest.startswith("type ") else rest.removeprefix("model.type ")
+            current = (section.strip(), name)
+        elif line.startswith("    ") and not line.startswith("     ") and current is not None:
+            m = re.search(r"\(model\.type ([^()]*) only\)$", line)
+            if m:
+                out.setdefault(current, {})[line.split()[0]] = {x.strip() for x in m.group(1).split("|")}
+    return out
+
+
 def listed_keys(text: str) -> dict[str, set[str]]:
     """{section: parameter keys of all its components} from `vtolkit list`."""
     sections: dict[str, set[str]] = {}
@@ -72,6 +90,7 @@ def test_list_documents_every_key_the_parser_accepts(tmp_path):
     text = list_output()
     listed = listed_keys(text)
     components = listed_components(text)
+    restricted = plant_restricted_keys(text)
     for section, component, body, base in [
             ("model", "pvtol", "{type: pvtol, zzz: 1}", PVTOL_SCENARIO),
             ("controller", "cascade", "{type: cascade, zzz: 1}", PVTOL_SCENARIO),
@@ -83,7 +102,10 @@ def test_list_documents_every_key_the_parser_accepts(tmp_path):
              VTOL6_SCENARIO),
             ("initial_state", "vtol6 | symmetric-vtol", "{zzz: 1}", VTOL6_SCENARIO)]:
         accepted = accepted_keys(tmp_path, section, body, base)
-        documented = components[(section, component)]
+        model = re.search(r"type: ([a-z0-9-]+)", base["model"]).group(1)
+        only = restricted.get((section, component), {})
+        # the keys listed for this model (a key marked "model.type X only" is refused elsewhere)
+        documented = {k for k in components[(section, component)] if k not in only or model in only[k]}
         assert accepted, section
         assert accepted <= documented, (section, component, accepted - documented)
         assert documented <= accepted | {"type"}, (section, component, documented - accepted)
@@ -105,8 +127,10 @@ def test_list_documents_every_key_the_parser_accepts(tmp_path):
         assert law in text
     # the CSV columns it announces are the ones a run writes
     lines = text.strip().splitlines()
-    announced = lines[lines.index(next(l for l in lines if l.startswith("CSV columns of a PVTOL run"))) + 1]
-    assert set(REQUIRED_COLUMNS) <= set(announced.strip().split(","))
+    announced = (announced_columns(lines, "CSV columns of every run on it", "model: type pvtol")
+                 + announced_columns(lines, "diagnostic columns on pvtol",
+                                     "controller: type cascade (model.type pvtol | symmetric-vtol)"))
+    assert set(REQUIRED_COLUMNS) <= set(announced)
 
 
 def test_list_mentions_every_key_of_the_thesis_scenarios():
@@ -262,10 +286,20 @@ def test_singular_start_exits_3_at_time_zero(tmp_path):
         assert np.all(np.isfinite(v)), name
 
 
+def announced_columns(lines, header_start, after):
+    """The comma-separated line below the first line starting with `header_start` that follows
+    the line `after` in `vtolkit list`."""
+    i = lines.index(after)
+    j = next(k for k in range(i, len(lines)) if lines[k].strip().startswith(header_start))
+    return lines[j + 1].strip().split(",")
+
+
 def test_6dof_run_writes_the_columns_list_announces(tmp_path):
     lines = list_output().strip().splitlines()
-    header = next(l for l in lines if l.startswith("CSV columns of a 6DOF run"))
-    announced = lines[lines.index(header) + 1].strip().split(",")
+    # the plant's columns (listed with the model), then the controller's (listed with it)
+    announced = (announced_columns(lines, "CSV columns of every run on it", "model: type vtol6")
+                 + announced_columns(lines, "diagnostic columns on vtol6",
+                                     "controller: type feedback-linearisation (model.type pvtol | vtol6 | symmetric-vtol)"))
     csv_path = tmp_path / "fig2_7.csv"
     r = run_cli("run", SCENARIOS / "fig2_7.yaml", "-o", csv_path, "-q")
     assert r.returncode == 0, r.stderr

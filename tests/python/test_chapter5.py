@@ -69,37 +69,39 @@ def test_plot_script(source_dir, tmp_path):
     ("helix.yaml", {}),
 ])
 def test_cascade6_controller_reproduces_the_run(source_dir, scenario, overrides):
-    """vtolkit.Cascade6Controller is the object the run integrates: at every sample its inputs and
+    """vtolkit.Controller is the object the run integrates: at every sample its inputs and
     diagnostics equal the CSV's (memory from the delta columns, the reference at the sample time)."""
     path = source_dir / "scenarios" / "chapter5" / scenario
     run = vtolkit.simulate(path, **overrides)
-    ctrl = vtolkit.Cascade6Controller(path, **overrides)
+    ctrl = vtolkit.Controller(path, **overrides)
     dynamic = overrides.get("controller.virtual_control") == "dynamic"
     assert ctrl.memory_size == (6 if dynamic else 0)
     names = ["delta_x", "delta_y", "delta_z", "delta_dot_x", "delta_dot_y", "delta_dot_z"]
     for k in range(0, len(run["t"]), max(1, len(run["t"]) // 25)):
-        state = [run[n][k] for n in vtolkit.Cascade6Controller.state_names]
+        state = [run[n][k] for n in ctrl.state_names]
         memory = [run[n][k] for n in names] if dynamic else None
         out = ctrl.compute(state, memory, t=run["t"][k])
-        for col in ("T_z", "T_x", "T_y", "T_bar", "k1", "error_angle", "lyapunov", "mu_norm"):
+        for col in ("T_z", "tau_x", "tau_y", "tau_z", "T_bar_cmd", "k1", "error_angle", "lyapunov",
+                    "r3d_x", "r3d_y", "r3d_z"):
             assert out[col] == pytest.approx(run[col][k], rel=1e-9, abs=1e-9), (col, k)
-        assert out["r3d"] == pytest.approx([run["r3d_x"][k], run["r3d_y"][k], run["r3d_z"][k]], abs=1e-9)
+        # the plant's control-point thrust (2.47) of the applied input is the commanded one
+        assert run["T_bar"][k] == pytest.approx(out["T_bar_cmd"], rel=1e-9, abs=1e-9)
 
 
 def test_cascade6_controller_states_and_errors(source_dir):
-    ctrl = vtolkit.Cascade6Controller(source_dir / "scenarios" / "chapter5" / "hard_start.yaml")
+    ctrl = vtolkit.Controller(source_dir / "scenarios" / "chapter5" / "hard_start.yaml")
     a = ctrl.compute({"x": 0.5, "z": -1.0, "roll": 0.4, "pitch": -0.2, "yaw": 0.3})
-    q = vtolkit.Cascade6Controller.state({"roll": 0.4, "pitch": -0.2, "yaw": 0.3})[6:10]
+    q = ctrl.state({"roll": 0.4, "pitch": -0.2, "yaw": 0.3})[6:10]
     b = ctrl.compute({"x": 0.5, "z": -1.0, **dict(zip(("qw", "qx", "qy", "qz"), q))})
     assert a["T_z"] == pytest.approx(b["T_z"], abs=1e-12)
     assert np.linalg.norm(q) == pytest.approx(1.0, abs=1e-12)
     # the angle convention is the scenario's (2.27): hard_start starts at roll 3, pitch 0.1, yaw 0.5
     run = vtolkit.simulate(source_dir / "scenarios" / "chapter5" / "hard_start.yaml")
-    q0 = vtolkit.Cascade6Controller.state({"roll": 3.0, "pitch": 0.1, "yaw": 0.5})[6:10]
+    q0 = ctrl.state({"roll": 3.0, "pitch": 0.1, "yaw": 0.5})[6:10]
     assert q0 == pytest.approx([run[n][0] for n in ("qw", "qx", "qy", "qz")], abs=1e-12)
     with pytest.raises(KeyError, match="not both"):
         ctrl.compute({"roll": 0.1, "qw": 1.0})
     with pytest.raises(ValueError, match="shape"):
         ctrl.compute(np.zeros(6))
-    with pytest.raises(ValueError, match="not a 6DOF cascade"):
-        vtolkit.Cascade6Controller(source_dir / "scenarios" / "thesis" / "fig3_6.yaml")
+    # one Controller class serves every registered type: the PVTOL cascade has the PVTOL's state
+    assert vtolkit.Controller(source_dir / "scenarios" / "thesis" / "fig3_6.yaml").state_names == vtolkit.CG_NAMES

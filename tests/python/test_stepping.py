@@ -32,8 +32,14 @@ def test_compute_agrees_with_the_csv_at_t0(case, source_dir):
     for name in DIAGNOSTICS:
         assert out[name] == r[name][0], name  # exactly: the same object and the same inputs
     assert not out["singular"]
-    np.testing.assert_array_equal(out["a_d"], [r["ad_x"][0], r["ad_y"][0]])
     np.testing.assert_array_equal(out["memory"], ctrl.initial_memory(state))
+    # the inputs equal the CSV's and every diagnostic the CSV records
+    for name in ctrl.diagnostic_names:
+        assert out[name] == r[name][0], name
+    # the float twin (what firmware runs) agrees to single precision
+    f = ctrl.compute_float(state)
+    assert f["u1"] == pytest.approx(out["u1"], rel=1e-4, abs=1e-4)
+    assert f["u2"] == pytest.approx(out["u2"], rel=1e-4, abs=1e-3)
     # array form and control-point form give the same
     x = np.array([state[n] for n in vtolkit.CG_NAMES])
     assert ctrl.compute(x)["u2"] == out["u2"]
@@ -45,16 +51,18 @@ def test_compute_agrees_with_the_csv_at_t0(case, source_dir):
 def test_memory_rate_and_layout(fig3_4):
     ctrl = vtolkit.Controller(fig3_4)
     out = ctrl.compute([1.0, 0.0, -1.0, 0.0, 0.0, 0.0])
-    assert ctrl.memory_names == vtolkit.MEMORY_NAMES
-    assert out["memory_rate"].shape == (5,)
+    assert ctrl.memory_names == ("k2_ref",)  # plain: the k2 branch only (no added dynamics)
+    assert out["memory_rate"].shape == (1,)
     assert out["memory_rate"][0] == out["k2_dot"]  # k2_ref' = k2'
-    np.testing.assert_array_equal(out["memory_rate"][1:], 0.0)  # plain: no added dynamics
+    dyn = vtolkit.Controller(fig3_4, **{"controller.virtual_control": "dynamic"})
+    assert dyn.memory_names == vtolkit.MEMORY_NAMES
     # memory given as a dict (delta terms default to 0) or inside the state dict
     state = {"x": 1.0, "vx": 0.0, "y": -1.0, "vy": 0.0, "theta": 0.0, "omega": 0.0}
-    a = ctrl.compute(state, {"k2_ref": 0.25})
-    b = ctrl.compute(dict(state, k2_ref=0.25))
-    c = ctrl.compute(state, [0.25, 0, 0, 0, 0])
+    a = dyn.compute(state, {"k2_ref": 0.25})
+    b = dyn.compute(dict(state, k2_ref=0.25))
+    c = dyn.compute(state, [0.25, 0, 0, 0, 0])
     assert a["u2"] == b["u2"] == c["u2"]
+    assert ctrl.compute(state, [0.25])["u2"] == a["u2"]  # delta = 0: the plain law
 
 
 def test_controller_from_sections_equals_from_scenario(fig3_6):
@@ -66,7 +74,7 @@ def test_controller_from_sections_equals_from_scenario(fig3_6):
     for k, v in from_file.compute(state).items():
         np.testing.assert_array_equal(v, from_dicts.compute(state)[k], err_msg=k)
     assert from_dicts.config["controller"]["thrust_law"] == "conventional"
-    assert "conventional" in repr(from_dicts)
+    assert "cascade" in repr(from_dicts)
     default = vtolkit.Controller()
     assert default.config["controller"]["thrust_law"] == "modified-nonnegative"
 
