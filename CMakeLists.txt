@@ -37,29 +37,66 @@ if(VTOLKIT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Header-only core: everything a flight computer needs.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Header-only core: everything a flight computer needs (include/vtolkit/ except sim/): Eigen only.
 add_library(vtolkit_core INTERFACE)
 add_library(vtolkit::core ALIAS vtolkit_core)
+set_target_properties(vtolkit_core PROPERTIES EXPORT_NAME core)
 target_include_directories(vtolkit_core INTERFACE
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(vtolkit_core INTERFACE Eigen3::Eigen Boost::boost)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vtolkit_core INTERFACE Eigen3::Eigen)
 target_compile_features(vtolkit_core INTERFACE cxx_std_20)
+
+# Header-only simulation driver (include/vtolkit/sim/): the core + Boost.Odeint (headers only).
+add_library(vtolkit_sim INTERFACE)
+add_library(vtolkit::sim ALIAS vtolkit_sim)
+set_target_properties(vtolkit_sim PROPERTIES EXPORT_NAME sim)
+target_link_libraries(vtolkit_sim INTERFACE vtolkit_core Boost::boost)
 
 # Compiled, non-real-time parts: scenario parsing, registry, runs, output.
 file(GLOB VTOLKIT_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
 add_library(vtolkit_app STATIC ${VTOLKIT_SOURCES})
 target_include_directories(vtolkit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(vtolkit_app PUBLIC vtolkit_core yaml-cpp TBB::tbb PRIVATE vtolkit_warnings)
+target_link_libraries(vtolkit_app PUBLIC vtolkit_sim yaml-cpp TBB::tbb PRIVATE vtolkit_warnings ${CMAKE_DL_LIBS})
 set_target_properties(vtolkit_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-target_compile_definitions(vtolkit_app PUBLIC
-  VTOLKIT_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}" VTOLKIT_PYTHON_DEFAULT="${VTOLKIT_PYTHON}")
+# No path of this tree is compiled in: `vtolkit reproduce` finds scenarios/ and scripts/ at run
+# time (src/reproduce/data_dir.cpp): VTOLKIT_DATA_DIR, else ../share/vtolkit of an installed
+# binary, else this file, which marks a build tree and names its source tree (development only).
+file(WRITE ${PROJECT_BINARY_DIR}/vtolkit-data-dir.txt "${PROJECT_SOURCE_DIR}\n")
+# The interpreter for plots (a system program, not a path of this tree; VTOLKIT_PYTHON overrides).
+target_compile_definitions(vtolkit_app PRIVATE VTOLKIT_PYTHON_DEFAULT="${VTOLKIT_PYTHON}")
 
 add_executable(vtolkit apps/vtolkit/main.cpp apps/vtolkit/aero_command.cpp)
 target_link_libraries(vtolkit PRIVATE vtolkit_app CLI11::CLI11 vtolkit_warnings)
 
-install(DIRECTORY include/ DESTINATION include)
-install(TARGETS vtolkit RUNTIME DESTINATION bin)
+# ---- installation: find_package(vtolkit CONFIG) gives vtolkit::core and vtolkit::sim ------------
+# Components: `development` (headers, CMake package), `runtime` (the CLI, its scenarios and plot
+# scripts). `cmake --install BUILD --prefix P` installs both (and the Python module, if built).
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT development)
+install(TARGETS vtolkit_core EXPORT vtolkitCoreTargets COMPONENT development)
+install(TARGETS vtolkit_sim EXPORT vtolkitSimTargets COMPONENT development)
+set(VTOLKIT_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/vtolkit)  # header-only: arch-independent
+install(EXPORT vtolkitCoreTargets NAMESPACE vtolkit:: DESTINATION ${VTOLKIT_CMAKE_DIR} COMPONENT development)
+install(EXPORT vtolkitSimTargets NAMESPACE vtolkit:: DESTINATION ${VTOLKIT_CMAKE_DIR} COMPONENT development)
+configure_package_config_file(cmake/vtolkitConfig.cmake.in ${PROJECT_BINARY_DIR}/vtolkitConfig.cmake
+  INSTALL_DESTINATION ${VTOLKIT_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/vtolkitConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/vtolkitConfig.cmake ${PROJECT_BINARY_DIR}/vtolkitConfigVersion.cmake
+  DESTINATION ${VTOLKIT_CMAKE_DIR} COMPONENT development)
+
+install(TARGETS vtolkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+# The data `vtolkit reproduce` reads, laid out as in this tree under share/vtolkit: scenarios, the
+# plot scripts and the pure-Python vtolkit package they import (vtolkit.plot; no compiled part).
+set(VTOLKIT_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/vtolkit)
+install(DIRECTORY scenarios DESTINATION ${VTOLKIT_DATA_INSTALL_DIR} COMPONENT runtime)
+install(DIRECTORY scripts/ DESTINATION ${VTOLKIT_DATA_INSTALL_DIR}/scripts COMPONENT runtime
+  FILES_MATCHING PATTERN "plot_*.py")
+install(DIRECTORY python/vtolkit DESTINATION ${VTOLKIT_DATA_INSTALL_DIR}/python COMPONENT runtime
+  FILES_MATCHING PATTERN "*.py")
 
 if(VTOLKIT_BUILD_TESTS)
   enable_testing()

@@ -17,7 +17,7 @@
 
 The SciPy closed loop is written from the thesis (Wood 2007, section 3.3), sharing nothing with the
 C++: the decoupled PVTOL at the control point with eps = 0 (2.26), signs corrected as in
-shared/thesis/NOTES.md,
+docs/thesis-errata.md#2.25 and #3.33,
     lambda' = sigma,  sigma_x' = -sin(theta) u1,  sigma_y' = cos(theta) u1 - g,
     theta' = omega,  omega' = u2,
 and the cascade

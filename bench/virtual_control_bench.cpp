@@ -79,7 +79,7 @@ BENCHMARK(BM_AnyVirtualControl)->Arg(0)->Arg(1)->Arg(2);
 void BM_Fig4_2(benchmark::State& st) {
   const char* vc = st.range(0) == 0 ? "plain" : st.range(0) == 1 ? "saturated" : "dynamic";
   const app::Scenario s = app::load_scenario_file(
-      std::string(VTOLKIT_SOURCE_DIR_DEFAULT) + "/scenarios/thesis/fig4_2.yaml",
+      std::string(VTOLKIT_SOURCE_DIR) + "/scenarios/thesis/fig4_2.yaml",
       {{"controller.virtual_control", vc}, {"simulation.sample_period", "15"}});
   app::RunResult r;
   for (auto _ : st) {

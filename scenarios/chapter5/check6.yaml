@@ -1,9 +1,9 @@
 name: check6
 description: >
-  The spec's "check6" (chapters5-7.md section 2.6) rerun at scale: initial states with the
-  control point uniform in the cube |lambda_i| <= 1, at rest, roll uniform in [-2.5, 2.5] and pitch
-  in [-1, 1] rad, yaw 0, costs over 15 s, roll/pitch-angle attitude error. The spec's independent
-  script found the modified law better in 10 of 30 runs on int |[lambda; sigma]| dt; this campaign
+  The small check "check6" made before the implementation (docs/derivations.md#check6) rerun at
+  scale: initial states with the control point uniform in the cube |lambda_i| <= 1, at rest, roll
+  uniform in [-2.5, 2.5] and pitch in [-1, 1] rad, yaw 0, costs over 15 s, roll/pitch-angle attitude
+  error. That independent script found the modified law better in 10 of 30 runs on int |[lambda; sigma]| dt; this campaign
   measures the same comparison over 10^3 paired runs (g = 1 by the template; rerun with
   --set set.model.gravity=9.81 for SI gravity). Results: docs/chapter5.md "Results".
 scenario: table5_template.yaml

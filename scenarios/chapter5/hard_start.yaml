@@ -1,6 +1,6 @@
 name: chapter5_hard_start
 description: >
-  Chapter 5: the 6DOF cascade (approximate backstepping, spec chapters5-7.md sections 2-3) of a
+  Chapter 5: the 6DOF cascade (approximate backstepping, docs/chapter5.md) of a
   symmetric ducted-fan vehicle recovering from a nearly inverted hover 1 m below and beside the
   set-point, with the modified non-negative thrust law (the 3D analogue of (3.62)) and the
   geometric attitude error on the sphere (docs/chapter5.md). All poles at -1 (thesis convention);

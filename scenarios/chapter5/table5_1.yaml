@@ -1,6 +1,6 @@
 name: table5_1
 description: >
-  The open question of spec chapters5-7.md section 2.6: does the modified non-negative thrust law
+  The open question of docs/chapter5.md#results: does the modified non-negative thrust law
   beat the conventional one in 6DOF as Table 3.1 says it does in 3DOF? 10^3 initial states from
   the 6DOF analogue of (3.64) (thesis-3.64-6dof: |lambda| <= 1, |sigma| <= 1 in balls, thrust-axis
   tilt uniform in [0, pi] with uniform azimuth and yaw, |(wx, wy)| <= 1, wz = 0; radius-angle

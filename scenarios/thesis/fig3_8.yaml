@@ -2,7 +2,7 @@ name: fig3_8
 description: >
   Thesis Fig. 3.8: unit horizontal displacement, weighted modified cascade (3.69) with penalty
   ratio wx^2/wy^2 = 0 (vertical linearisation, 3.70), 1 (the modified law) and a third value lost
-  from the thesis legend (NOTES.md: about 15-20 matches the plotted axes; 2 does not).
+  from the thesis legend (docs/thesis-errata.md#fig3.8: about 15-20 matches the plotted axes; 2 does not).
 model: {type: pvtol, gravity: 1.0, epsilon: 0.0}
 controller:
   type: cascade

@@ -166,7 +166,7 @@ ReproduceResult reproduce_fig_2_12(const ReproduceOptions& o) {
 
   if (o.plot) {
     const std::string png = path("fig2.12.png");
-    const std::string script = (fs::path(o.source_dir) / "scripts" / "plot_aero.py").string();
+    const std::string script = (fs::path(o.data_dir) / "scripts" / "plot_aero.py").string();
     const std::string cmd = "'" + o.python + "' '" + script + "' '" + png + "' '" + surfaces + "' '" +
                             curve + "' '" + table + "' 2>&1";
     FILE* p = popen(cmd.c_str(), "r");

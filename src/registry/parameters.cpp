@@ -109,7 +109,7 @@ std::vector<ComponentSpec> build() {
        "backstepping of r3 (angles or sphere), tau_z = -k wz; horizontal axes take the c11/c12 "
        "gains, the vertical axis c21/c22; b0 defaults to g/2.",
        "Ch. 3 (3.17)-(3.37), (3.56), (3.62), (3.69)-(3.70); Ch. 4 (4.2), (4.14)-(4.17), (4.18)-(4.24), "
-       "(4.44)-(4.45); Ch. 5 (spec chapters5-7.md sections 2-3, docs/chapter5.md)",
+       "(4.44)-(4.45); Ch. 5 (derived: docs/chapter5.md, docs/derivations.md#chapter5)",
        {choice("thrust_law", "modified-nonnegative",
                {"conventional", "modified", "modified-nonnegative", "weighted",
                 "weighted-nonnegative"},

@@ -14,13 +14,7 @@
 #include "io/atomic_file.hpp"
 #include "io/run_output.hpp"
 #include "registry/registry.hpp"
-
-#ifndef VTOLKIT_SOURCE_DIR_DEFAULT
-#define VTOLKIT_SOURCE_DIR_DEFAULT "."
-#endif
-#ifndef VTOLKIT_PYTHON_DEFAULT
-#define VTOLKIT_PYTHON_DEFAULT "/usr/bin/python3"
-#endif
+#include "reproduce/data_dir.hpp"
 
 namespace vtolkit::app {
 namespace fs = std::filesystem;
@@ -93,7 +87,7 @@ const std::vector<ReproductionInfo>& campaign_infos() {
        "the set (3.64)",
        "chapter4_aimed.yaml, chapter4_random.yaml"},
       {"chapter5",
-       "Chapter 5 / spec section 2.6: does the modified non-negative thrust law beat the "
+       "Chapter 5 (docs/chapter5.md#results): does the modified non-negative thrust law beat the "
        "conventional one in 6DOF? 10^3 states from the 6DOF analogue of (3.64), "
        "{conventional, modified-nonnegative} x {sphere, angles}, both readings; hard starts",
        "scenarios/chapter5/table5_1.yaml, scenarios/chapter5/hard_starts.yaml"},
@@ -111,7 +105,7 @@ std::string fmt(double v, int prec = 4) {
 /// Run the plot script; throws with its output on failure.
 void run_plot(const ReproduceOptions& o, const std::string& kind, const std::string& png,
               const std::vector<std::string>& inputs) {
-  const std::string script = (fs::path(o.source_dir) / "scripts" / "plot_reproduction.py").string();
+  const std::string script = (fs::path(o.data_dir) / "scripts" / "plot_reproduction.py").string();
   std::string cmd = "'" + o.python + "' '" + script + "' " + kind + " '" + png + "'";
   for (const auto& in : inputs) cmd += " '" + in + "'";
   cmd += " 2>&1";
@@ -128,7 +122,7 @@ ReproduceResult reproduce_figure(const FigureReproduction& fr, const ReproduceOp
   ReproduceResult res;
   res.output_dir = o.output_dir;
   fs::create_directories(o.output_dir);
-  const std::string scenario = (fs::path(o.source_dir) / "scenarios" / "thesis" / fr.scenario).string();
+  const std::string scenario = (fs::path(o.data_dir) / "scenarios" / "thesis" / fr.scenario).string();
   std::vector<std::pair<std::string, RunResult>> runs;
   std::vector<std::string> plot_inputs;
   for (const auto& v : fr.variants) {
@@ -215,7 +209,7 @@ double jnum(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : 
 ReproduceResult reproduce_table_3_1(const ReproduceOptions& o) {
   ReproduceResult res;
   res.output_dir = o.output_dir;
-  const std::string campaign = (fs::path(o.source_dir) / "scenarios" / "thesis" / "table3_1.yaml").string();
+  const std::string campaign = (fs::path(o.data_dir) / "scenarios" / "thesis" / "table3_1.yaml").string();
   struct Thesis {
     const char* metric;
     const char* title;
@@ -291,7 +285,7 @@ ReproduceResult reproduce_chapter4(const ReproduceOptions& o) {
   std::ostringstream t;
   for (const char* name : {"chapter4_aimed", "chapter4_random"}) {
     const std::string campaign =
-        (fs::path(o.source_dir) / "scenarios" / "thesis" / (std::string(name) + ".yaml")).string();
+        (fs::path(o.data_dir) / "scenarios" / "thesis" / (std::string(name) + ".yaml")).string();
     const CampaignSpec spec = load_campaign_file(campaign);
     CampaignOptions co;
     co.output_dir = (fs::path(o.output_dir) / name).string();
@@ -324,7 +318,7 @@ ReproduceResult reproduce_chapter4(const ReproduceOptions& o) {
 ReproduceResult reproduce_chapter5(const ReproduceOptions& o) {
   ReproduceResult res;
   res.output_dir = o.output_dir;
-  const std::string campaign = (fs::path(o.source_dir) / "scenarios" / "chapter5" / "table5_1.yaml").string();
+  const std::string campaign = (fs::path(o.data_dir) / "scenarios" / "chapter5" / "table5_1.yaml").string();
   struct Cost {
     const char* metric;
     const char* title;
@@ -394,7 +388,7 @@ ReproduceResult reproduce_chapter5(const ReproduceOptions& o) {
   }
   t << "g = 1, m = 1, all poles at -1, 40 s, dopri5 rtol = atol = 1e-9 (docs/chapter5.md, Results)\n\n";
   {  // hard starts
-    const std::string hs = (fs::path(o.source_dir) / "scenarios" / "chapter5" / "hard_starts.yaml").string();
+    const std::string hs = (fs::path(o.data_dir) / "scenarios" / "chapter5" / "hard_starts.yaml").string();
     const CampaignSpec spec = load_campaign_file(hs);
     CampaignOptions co;
     co.output_dir = (fs::path(o.output_dir) / "hard_starts").string();
@@ -427,11 +421,6 @@ ReproduceResult reproduce_chapter5(const ReproduceOptions& o) {
 
 }  // namespace
 
-std::string default_source_dir() {
-  if (const char* e = std::getenv("VTOLKIT_SOURCE_DIR")) return e;
-  return VTOLKIT_SOURCE_DIR_DEFAULT;
-}
-
 const std::vector<ReproductionInfo>& reproductions() {
   static const std::vector<ReproductionInfo> all = [] {
     std::vector<ReproductionInfo> v;
@@ -445,8 +434,8 @@ const std::vector<ReproductionInfo>& reproductions() {
 
 ReproduceResult reproduce(const std::string& name, const ReproduceOptions& options) {
   ReproduceOptions o = options;
-  if (o.source_dir.empty()) o.source_dir = default_source_dir();
-  if (o.python.empty()) o.python = VTOLKIT_PYTHON_DEFAULT;
+  if (o.data_dir.empty()) o.data_dir = find_data_dir();
+  if (o.python.empty()) o.python = default_python();
   if (o.output_dir.empty()) o.output_dir = "out/reproduce/" + name;
   for (const auto& f : figures())
     if (f.info.name == name) return reproduce_figure(f, o);

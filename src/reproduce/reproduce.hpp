@@ -17,11 +17,11 @@ struct ReproductionInfo {
 const std::vector<ReproductionInfo>& reproductions();
 
 struct ReproduceOptions {
-  std::string source_dir;   ///< project root (scenarios/thesis, scripts); default compiled in
+  std::string data_dir;     ///< holds scenarios/ and scripts/; default find_data_dir() (data_dir.hpp)
   std::string output_dir;   ///< default out/reproduce/NAME
   bool plot = false;        ///< also write PNGs (Debian python3 + matplotlib)
   unsigned threads = 0;     ///< campaigns
-  std::string python;       ///< interpreter for plots; default compiled in (/usr/bin/python3)
+  std::string python;       ///< interpreter for plots; default default_python() (data_dir.hpp)
 };
 
 struct ReproduceResult {
@@ -33,8 +33,5 @@ struct ReproduceResult {
 /// Run a reproduction. Throws ConfigError for an unknown name or bad files, std::runtime_error
 /// when a plot could not be made.
 ReproduceResult reproduce(const std::string& name, const ReproduceOptions& options);
-
-/// The default project root (compiled in; VTOLKIT_SOURCE_DIR in the environment overrides it).
-std::string default_source_dir();
 
 }  // namespace vtolkit::app

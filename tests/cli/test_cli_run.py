@@ -158,7 +158,7 @@ def test_run_writes_csv_and_summary(tmp_path):
 
 def test_cg_and_control_point_initial_states_give_the_same_run(tmp_path):
     """eps = 0.2: the control point is lambda = (x - eps sin th, y + eps cos th),
-    sigma = (vx - eps w cos th, vy - eps w sin th) (NOTES.md, corrected (2.25)); the same vehicle
+    sigma = (vx - eps w cos th, vy - eps w sin th) (docs/thesis-errata.md#2.25, corrected (2.25)); the same vehicle
     given either way is the same run."""
     eps, lx, sx, ly, sy, th, w = 0.2, 0.5, 0.1, -0.3, 0.2, 0.7, -0.4
     x, vx = lx + eps * math.sin(th), sx + eps * w * math.cos(th)

@@ -106,7 +106,7 @@ def reference_columns(sol: ref.Solution, t: np.ndarray) -> dict[str, np.ndarray]
         cols[k] = np.array([c[k] for c in C])
     cols["ad_x"] = np.array([c["adx"] for c in C])
     cols["ad_y"] = np.array([c["ady"] for c in C])
-    # the CG from the control point, inverse of the corrected (2.25) (NOTES.md)
+    # the CG from the control point, inverse of the corrected (2.25) (docs/thesis-errata.md#2.25)
     e = p.eps
     cols["x"] = Y[:, 0] + e * np.sin(th)
     cols["vx"] = Y[:, 1] + e * w * np.cos(th)
@@ -172,7 +172,7 @@ def test_reference_free_fall_of_fig3_6():
 def test_reference_roll_error_dynamics(case_id):
     """For every law, zeta1'' = -zeta1 - 2 zeta1' along solutions, so
     zeta1 = (z0 + (zd0 + z0) t) e^{-t}: this holds only if k2', k2'' use the thrust actually applied
-    and its rate (NOTES.md)."""
+    and its rate (docs/thesis-errata.md#3.32)."""
     sol = reference(case_id)
     p = sol.params
     c0 = ref.controller(sol.state(0.0), p)

@@ -4,7 +4,7 @@ Written directly from the thesis equations (Wood 2007), in numpy/scipy, sharing 
 core; used by tests/cli/test_reference_model.py to check the CLI's CSV and JSON output.
 
 Model: the decoupled PVTOL at the control point (2.26), with the signs corrected as in
-shared/thesis/NOTES.md:
+docs/thesis-errata.md#2.25 and #3.33:
     lambda_x' = sigma_x,  sigma_x' = -sin(theta) u,  lambda_y' = sigma_y,
     sigma_y' = cos(theta) u - g,  theta' = omega,  omega' = u2,
 where u = u1_bar = u1 - eps omega^2 is the thrust seen at the control point; the physical thrust
@@ -28,7 +28,7 @@ Controller (in the thesis's own variables k1, k2, zeta1, not in the C++'s force-
     k1' = (X X' + Y Y') / k1                                   (3.36)
     k2' = (X Y' - X' Y) / k1^2                                 (3.26)
     u'  = derivative of the thrust law actually used (worked out below per law)
-    sigma_x'' = -u' sin th - u omega cos th                    (3.34), with u' for k1' (NOTES.md)
+    sigma_x'' = -u' sin th - u omega cos th                    (3.34), with u' for k1' (docs/thesis-errata.md#3.32)
     sigma_y'' =  u' cos th - u omega sin th                    (3.35) likewise
     a_dx'' = -c11 sigma_x' - c12 sigma_x''                     (3.30)
     a_dy'' = -c21 sigma_y' - c22 sigma_y''                     (3.31)

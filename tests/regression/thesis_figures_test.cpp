@@ -118,7 +118,7 @@ double bisect(const std::function<double(double)>& f, double lo, double hi) {
 // ================================================================================================
 
 // [hand] (3.19)/(3.23): the conventional law demands u1(0) = k1 = 2 (the prose of §3.3.5.2 says
-// 1; NOTES.md: follow the equations). (3.62): the modified non-negative law gives
+// 1; docs/thesis-errata.md#fig3.6-u1: follow the equations). (3.62): the modified non-negative law gives
 // max(0, k1 cos zeta1) = max(0, 2 cos pi) = 0, "as used by the modified controller".
 // u2(0) for both [hand]: with omega = 0 and k2' = 0 (below), u2 = k2'' - d1 pi. Conventional:
 // u1 = 2, sigma' = (-2 sin pi, 2 cos pi - 1) = (0, -3), X' = -2 sigma_x' = 0, so X = X' = 0 and
@@ -322,7 +322,7 @@ TEST(ThesisFig3_6, RollTurnsAndSettlingTimes) {
 // ================================================================================================
 // The roll-error subsystem of (3.38)/(3.51): zeta1'' = -d1 zeta1 - d2 zeta1' holds exactly along
 // the closed loop for every thrust law, provided k2' and k2'' use the thrust actually applied
-// (NOTES.md). So zeta1(t) = (z0 + (zd0 + z0) t) e^{-t} on the whole run, with z0 = theta(0) - k2(0)
+// (docs/thesis-errata.md#3.32). So zeta1(t) = (z0 + (zd0 + z0) t) e^{-t} on the whole run, with z0 = theta(0) - k2(0)
 // and zd0 = omega(0) - k2'(0) worked out by hand below.
 // ================================================================================================
 struct RollErrorCase {
@@ -576,7 +576,7 @@ TEST(ThesisFig3_8, RatioOneIsTheModifiedLaw) {
 //   value) peak u1:                         1.012 (0)  < 1.055 (1)  < 2.290 (16)
 // [axis] Fig. 3.8: lambda_x 0..1.2 (a), lambda_y -0.5..0.5 (b), u1 0..4 (c), u2 -8..12 (d), and
 // the phase plot (e) lambda_x -0.2..1.2, lambda_y -0.4..0.4. The third ratio is lost from the
-// legend (NOTES.md); 16 reaches the u2 axis as the figure's third curve does, 2 would not.
+// legend (docs/thesis-errata.md#fig3.8); 16 reaches the u2 axis as the figure's third curve does, 2 would not.
 // The thrust of the weighted law may dip below 0 (measured min -0.026 at ratio 16): (c) starts at
 // 0, so the bound on u1 from below is -0.05.
 TEST(ThesisFig3_8, LargerRatiosPerturbTheVerticalMoreAndUseLargerControls) {
@@ -678,7 +678,7 @@ TEST(ThesisFigures, CostsDoNotDependOnTheSamplePeriod) {
 }
 
 // dopri5 at rtol = atol = 1e-9 (the scenarios' setting) against 1e-12: the costs agree to ~1e-6
-// relative (NUMERICS.md: ~1e-7 at 1e-9).
+// relative (docs/numerics.md#integrator: ~1e-7 at 1e-9 against 1e-13).
 //   int |mu| dt   smooth integrand: bound 1e-6 (measured worst 4e-8 over the cases and over
 //                 initial_step in {1e-4 .. 3e-3}; 1e-10 typical).
 //   int (|u1|-g)  bound 1e-6 (measured worst 8.8e-7: the weighted law at ratio 16 commands u1 < 0

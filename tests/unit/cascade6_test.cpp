@@ -72,7 +72,7 @@ TEST(Cascade6ThrustLaws, RatesMatchAutodiff) {
 }
 
 // The weighted law interpolates: rho = 1 is the modified law, rho = 0 is vertical feedback
-// linearisation (a_dz + g)/(cos theta cos phi) (spec 2.5, the analogue of (3.70)).
+// linearisation (a_dz + g)/(cos theta cos phi) (docs/chapter5.md#sec-2.3, the analogue of (3.70)).
 TEST(Cascade6ThrustLaws, WeightedLimits) {
   const V3 F(0.7, -1.3, 8.2);
   for (double roll : {-0.6, 0.1, 1.2})
@@ -457,7 +457,7 @@ TEST(Cascade6Tracking, HelixAndStepReferences) {
   }
 }
 
-// ---- added dynamics in 3D (spec section 3) ---------------------------------------------------------
+// ---- added dynamics in 3D (docs/chapter5.md#sec-5) --------------------------------------------------
 
 // F of (4.23) with the 3D h2: zero outside |s| < c0 g and continuous through it (f(c0 g) = 0);
 // inside, F = f (h1 + h2) with h2 . v = 0 (all Prop. 4.3.1's storage argument needs), h2 normal to v

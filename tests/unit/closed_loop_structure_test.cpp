@@ -277,7 +277,7 @@ TEST(ClosedLoopStructure, InvertedStartNeedsTheClamp) {
                             to_centre_of_gravity(fig36_state(), 0.0), tight_options(10.0, 0.1));
   ASSERT_EQ(mod.report.status, RunStatus::ok);
   ASSERT_EQ(nn.report.status, RunStatus::ok);
-  // at t = 0: theta = pi, k2 = 0, k1 = 2 (NOTES.md), so modified u1 = k1 cos(pi) = -2
+  // at t = 0: theta = pi, k2 = 0, k1 = 2 (docs/thesis-errata.md#fig3.6-u1), so modified u1 = k1 cos(pi) = -2
   EXPECT_NEAR(mod.samples.front().out.u1, -2.0, 1e-12);
   EXPECT_NEAR(nn.samples.front().out.u1, 0.0, 1e-12);
   const Loop conv = make_loop({LawKind::conventional, 1});

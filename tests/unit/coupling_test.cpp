@@ -1,4 +1,4 @@
-// Input coupling eps != 0 (sections 2.3.1-2.3.2, eqs. 2.24-2.26, NOTES.md):
+// Input coupling eps != 0 (sections 2.3.1-2.3.2, eqs. 2.24-2.26, docs/thesis-errata.md#2.25):
 //   * the control point lambda = (x - eps sin theta, y + eps cos theta) decouples (2.24): its
 //     acceleration, obtained by differentiating the transform along the plant vector field with AD,
 //     does not depend on u2 and equals decoupled_derivative with u1_bar = u1 - eps omega^2;

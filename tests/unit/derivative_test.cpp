@@ -79,7 +79,7 @@ TEST(InversionDerivatives, MatchCentralFiniteDifferences) {
     EXPECT_NEAR(r.k2_dot, k2d, 1e-6 * (1 + std::abs(k2d)));
     EXPECT_NEAR(r.k2_ddot, k2dd, 2e-4 * (1 + std::abs(k2dd)));
     EXPECT_NEAR(r.k1_dot, k1d, 1e-6 * (1 + std::abs(k1d)));
-    // The reverse order of (3.26), (X' Y - X Y')/k1^2, is wrong (NOTES.md): it has the opposite
+    // The reverse order of (3.26), (X' Y - X Y')/k1^2, is wrong (docs/thesis-errata.md#3.26): it has the opposite
     // sign, so unless k2' = 0 it must disagree with the finite difference.
     const double reversed = (F1.x() * F0.y() - F0.x() * F1.y()) / F0.squaredNorm();
     if (std::abs(k2d) > 1e-3) {

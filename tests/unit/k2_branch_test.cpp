@@ -1,4 +1,4 @@
-// Continuity of the k2 branch (footnote to section 3.3.2, NOTES.md): k2 is not confined to
+// Continuity of the k2 branch (footnote to section 3.3.2, docs/thesis-errata.md#k2-branch): k2 is not confined to
 // (-pi, pi], so the vehicle may complete full 2 pi rolls and settle at theta = 2 pi n. The branch is
 // carried as integrated controller memory, so it is a function of the integrated state and not of
 // the integrator's step history.
@@ -144,7 +144,7 @@ TEST(K2Branch, ControllerIsPeriodicInThetaAndBranchJointly) {
   }
 }
 
-// Reproducibility (NOTES.md): the branch is a function of integrated state, so the trajectory does
+// Reproducibility (docs/numerics.md#k2-memory): the branch is a function of integrated state, so the trajectory does
 // not depend on the integrator's step history. Two runs of a full turn with very different step
 // controls must agree to integration accuracy, including the final number of turns.
 TEST(K2Branch, ResultDoesNotDependOnStepHistory) {

@@ -2,13 +2,11 @@
 //
 // Everything here is test scaffolding that is independent of the code under test: thrust-law
 // configurations, random states, the analytic solution of a second-order linear ODE, a plain
-// RK4 step, and Eigen::AutoDiffScalar support for the two functions the core needs but Eigen does
-// not provide (floor, isfinite).
+// RK4 step, and the Eigen::AutoDiffScalar types of the derivative checks (the functions the core
+// needs but Eigen does not provide come from the public vtolkit/math/autodiff.hpp).
 #pragma once
 
-// Eigen/Core must come before the unsupported AutoDiff module.
-#include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>
+#include "vtolkit/math/autodiff.hpp"  // AutoDiffScalar support: atan, floor, isfinite
 
 #include <array>
 #include <cmath>
@@ -25,41 +23,6 @@
 #include "vtolkit/models/pvtol.hpp"
 #include "vtolkit/sim/pvtol_closed_loop.hpp"
 #include "vtolkit/sim/simulate.hpp"
-
-// ---- AutoDiffScalar support -------------------------------------------------------------------
-// The core calls floor (angle wrapping), isfinite (SampledController) and atan (arctan saturation
-// of Chapter 4) through ADL. Eigen's AutoDiffScalar defines none of them; these are the obvious
-// definitions (floor is piecewise constant, so its derivative is zero wherever it is
-// differentiable; atan' = 1/(1 + x^2)).
-namespace Eigen {
-template <class D>
-AutoDiffScalar<typename internal::remove_all<D>::type::PlainObject> atan(
-    const AutoDiffScalar<D>& a) {
-  using std::atan;
-  using R = typename internal::remove_all<D>::type::PlainObject;
-  const auto x = a.value();
-  R d = a.derivatives();
-  d *= 1 / (1 + x * x);
-  return AutoDiffScalar<R>(atan(x), d);
-}
-template <class D>
-AutoDiffScalar<typename internal::remove_all<D>::type::PlainObject> floor(
-    const AutoDiffScalar<D>& a) {
-  using std::floor;
-  using R = typename internal::remove_all<D>::type::PlainObject;
-  R zero = a.derivatives();
-  for (Index i = 0; i < zero.size(); ++i) zero[i] = 0;
-  return AutoDiffScalar<R>(floor(a.value()), zero);
-}
-template <class D>
-bool isfinite(const AutoDiffScalar<D>& a) {
-  using std::isfinite;
-  if (!isfinite(a.value())) return false;
-  for (Index i = 0; i < a.derivatives().size(); ++i)
-    if (!isfinite(a.derivatives()[i])) return false;
-  return true;
-}
-}  // namespace Eigen
 
 namespace vtolkit::test {
 

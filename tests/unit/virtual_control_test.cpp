@@ -173,7 +173,7 @@ Kinematics kinematics(const Loop4& loop, const Loop4::State& x, const Loop4::Out
   return {V2(f.vx, f.vy), V2(-s, c) * ud + V2(-c, -s) * (u * cg.omega)};
 }
 
-// The parts' defaults are the thesis's values (section 4.3.3.1, NOTES.md): b0 = 0.5 with tanh,
+// The parts' defaults are the thesis's values (section 4.3.3.1, docs/thesis-errata.md#conventions): b0 = 0.5 with tanh,
 // c0 = 0.8, D1 = 100, D2 = 20, K = 50, f of (4.44), h2 of (4.45), g = 1 - and the thesis constants
 // used by this test's own formulas are the same numbers.
 TEST(VirtualControlDefaults, AreTheThesisValues) {

@@ -268,7 +268,7 @@ TEST(Vtol6Model, GeneralModelWithCouplingMatrixIsTheSymmetricModel) {
 }
 
 // The printed conventions that do not reproduce (2.43): (2.36) tau = l ez x Fc (force above the
-// CG) and the first row of (2.44). NOTES.md.
+// CG) and the first row of (2.44). docs/thesis-errata.md#2.36.
 TEST(Vtol6Model, PrintedCouplingConventionsContradictTheSymmetricModel) {
   const double l = 0.17;
   // (2.36): tau = l ez x Fc, so Fc = E' tau with E' = [0 1/l 0; -1/l 0 0; 0 0 0]

@@ -1,4 +1,4 @@
-// Attitude backstepping of the 6DOF cascade (Chapter 5; spec chapters5-7.md section 2.3): the
+// Attitude backstepping of the 6DOF cascade (Chapter 5; docs/chapter5.md#sec-3, #sec-4): the
 // lateral angular accelerations (wx', wy') that steer the thrust axis r3 = R ez onto the desired
 // direction r3d(t) of thrust_direction_inversion.hpp. Two orientation errors:
 //

@@ -1,5 +1,5 @@
-// The 6DOF cascade controller of Chapter 5 (approximate backstepping; spec chapters5-7.md
-// sections 2-3) for the symmetric VTOL vehicle (2.43) at its control point (2.46)-(2.48), as the
+// The 6DOF cascade controller of Chapter 5 (approximate backstepping; docs/chapter5.md,
+// docs/derivations.md#chapter5) for the symmetric VTOL vehicle (2.43) at its control point (2.46)-(2.48), as the
 // same pipeline of four swappable parts as the PVTOL cascade (cascade_controller.hpp):
 //   1. virtual control       a_d, a_d', a_d''  (plain / saturated / added dynamics, tracking a reference)
 //   2. inversion             k1 = m |F|, r3d = F/|F| and two derivatives, F = a_d + g Ez
@@ -8,7 +8,7 @@
 //   4. attitude backstepping (wx', wy') steering r3 onto r3d (angles or sphere error)
 // and the yaw damping tau_z = -k wz (2.45).
 //
-// Why the modified law is "approximate backstepping" (spec 2.5): with W = (1/2) e^T C1 e + (1/2)|e'|^2
+// Why the modified law is "approximate backstepping" (docs/chapter5.md#sec-2.4): with W = (1/2) e^T C1 e + (1/2)|e'|^2
 // (e = lambda - lambda_r), W' = -e'^T C2 e' + e'^T psi along the closed loop, where
 // psi = a - a_d = (T_bar/m) r3 - F is the perturbation of the otherwise negative-definite CLF
 // derivative; |e'^T psi| <= |e'| |psi|, and T_bar = m F.r3 minimises |psi| over the thrust:

@@ -83,7 +83,7 @@ struct CascadeController {
   S gravity = S(1);   ///< g assumed by the controller [m/s^2]
   S epsilon = S(0);   ///< input coupling assumed by the controller [m]
 
-  /// Memory at t = 0 for a vehicle in state `p`: the principal branch of k2 (NOTES.md: the branch
+  /// Memory at t = 0 for a vehicle in state `p`: the principal branch of k2 (docs/thesis-errata.md#k2-branch: the branch
   /// that reproduces the thesis's Table 3.1) and the virtual control's initial memory.
   Memory initial_memory(const ControlPointState<S>& p) const noexcept {
     using std::atan2;

@@ -1,18 +1,18 @@
 // Virtual control with added dynamics in 3D (Chapter 5's extension of controller C, section 4.3.2;
-// spec chapters5-7.md section 3, DERIVED from (4.18)-(4.32)):
+// docs/chapter5.md#sec-5, DERIVED from (4.18)-(4.32)):
 //   a_d_bar = a_d + delta,  delta in R^3                                 (4.18) in 3D
 //   delta'' = -D1 delta - D2 delta' + F(a_d_bar, a_d_bar')                (4.22)
 //   s = a_d_bar + g Ez  (the singular point of the inversion is s = 0)
 //   F = 0 if |s| >= c0 g,  else F = (h1 + h2) f(|s|)                      (4.23)
 //   h1 = s / |s|,   f(s) = 1/s + s/(c0 g)^2 - 2/(c0 g)                    (4.44)
-//   h2 = K P_v h1 / |P_v h1|,   v = a_d_bar', P_v = I - v v^T / |v|^2     (spec section 3)
+//   h2 = K P_v h1 / |P_v h1|,   v = a_d_bar', P_v = I - v v^T / |v|^2     (docs/chapter5.md#sec-5)
 // h2 is the unit normal to the motion v in the plane of (v, h1), on the side away from the
 // singular point; h2 . a_d_bar' = 0 is all the storage-function argument (4.25)-(4.28) needs, so
 // Prop. 4.3.1 (s != 0 for all t) carries over. In a plane, outside the p_eps band below, h2 is
 // (4.45) on its approaching side (inside the band it acts as a saturated sign, not the 2D law's
 // Filippov profile).
 //
-// Degenerate points, decided deliberately (the spec suggests an arbitrary unit normal at h1 || v;
+// Degenerate points, decided deliberately (an arbitrary unit normal at h1 || v, the obvious fallback,
 // that makes F discontinuous, and the 2D law chattered at its discontinuities, see
 // dynamic_virtual_control.hpp). Here h2 is continuous everywhere:
 //   h2 = K min(1, |v|/v_eps) P_v h1 / max(|P_v h1|, p_eps)
@@ -125,7 +125,7 @@ struct DynamicVirtualControl6 {
       const S pn = sqrt(normal.squaredNorm());
       const S scale_v = vn < v_eps ? vn / v_eps : S(1);
       const S den = pn > p_eps ? pn : p_eps;
-      h += normal * (K * scale_v / den);  // h2 (spec section 3), made continuous
+      h += normal * (K * scale_v / den);  // h2 (docs/chapter5.md#sec-5), made continuous
     }
     return h * f;  // (4.23)
   }

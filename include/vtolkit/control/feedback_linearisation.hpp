@@ -182,7 +182,7 @@ struct Vtol6FeedbackLinearisation {
 // ---- zero dynamics (2.39)-(2.42) ----------------------------------------------------------------
 
 /// The zero dynamics of the linearising law for the vehicle (2.30) with E of (2.38) (lateral force
-/// a distance l below the CG; l < 0: above), re-derived (NOTES.md). On x = x_r, v = 0, psi = psi' = 0
+/// a distance l below the CG; l < 0: above), re-derived (docs/thesis-errata.md#2.40). On x = x_r, v = 0, psi = psi' = 0
 /// (2.28) gives wx = cos theta phi', wy = theta', wz = sin theta phi', and holding x'' = 0, psi'' = 0:
 ///   Tz = m g cos theta cos phi,  tau_x = l m g sin phi,  tau_y = l m g sin theta cos phi      (2.40)
 ///   tau_z = l m g (Izz/Ixx) tan theta sin phi

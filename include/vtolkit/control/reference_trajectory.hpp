@@ -1,5 +1,5 @@
 // Reference trajectories lambda_r(t) of the 6DOF control point for the tracking virtual control
-// (spec chapters5-7.md section 2, step 1):
+// (docs/chapter5.md#sec-2.1):
 //   a_d = lambda_r'' - C1 (lambda - lambda_r) - C2 (sigma - lambda_r')
 // whose derivatives along the closed loop need lambda_r up to its fourth derivative:
 //   a_d'  = lambda_r''' - C1 (sigma - lambda_r') - C2 (a - lambda_r'')

@@ -1,5 +1,5 @@
-// Inversion of the 6DOF control-point dynamics (2.48) sigma' = (T/m) r3 - g Ez (Chapter 5; spec
-// chapters5-7.md section 2, steps 2 and 4): the desired thrust and thrust direction that realise a
+// Inversion of the 6DOF control-point dynamics (2.48) sigma' = (T/m) r3 - g Ez (Chapter 5;
+// docs/chapter5.md#sec-2.2): the desired thrust and thrust direction that realise a
 // desired acceleration a_d, and the derivatives of the direction that the attitude backstepping
 // feeds forward. The 3D analogue of k1, k2 (3.19)-(3.20), (3.26)-(3.27).
 //

@@ -4,11 +4,11 @@
 //   S value(F, c, s)                 u1 for desired specific force F = a_d - g_vec at roll theta
 //   S rate(F, F_dot, c, s, omega)    its time derivative u1' (needed by the backstepping
 //                                    feed-forward: the derivatives of a_d must use the thrust the
-//                                    law actually commands, see NOTES.md)
+//                                    law actually commands, docs/thesis-errata.md#3.32)
 // where c = cos theta, s = sin theta. Expressing every law through F and r(theta) avoids any
 // trigonometric call: k1 cos(zeta1) = F . r(theta) exactly, because sin k2 = -X/k1, cos k2 = Y/k1.
 //
-// The same laws serve the 6DOF cascade of Chapter 5 (spec chapters5-7.md section 2.5) through the
+// The same laws serve the 6DOF cascade of Chapter 5 (docs/chapter5.md#sec-2.3) through the
 // overloads on Vec3: the thrust direction is r3 = R e_z in place of r(theta), and the thrust is
 // per unit mass (the controller multiplies by m):
 //   S value(F, r3)                  T/m for desired specific force F = a_d + g Ez
@@ -46,7 +46,7 @@ struct ModifiedThrustLaw {
     return F_dot.dot(thrust_direction(c, s)) +
            omega * F.dot(thrust_direction_derivative(c, s));
   }
-  /// 6DOF: T/m = F . r3 = (k1/m) cos angle(r3, r3d), the minimiser of |(T/m) r3 - F| (spec 2.5).
+  /// 6DOF: T/m = F . r3 = (k1/m) cos angle(r3, r3d), the minimiser of |(T/m) r3 - F| (docs/chapter5.md#sec-2.3).
   S value(const Vec3<S>& F, const Vec3<S>& r3) const noexcept { return F.dot(r3); }
   S rate(const Vec3<S>& F, const Vec3<S>& F_dot, const Vec3<S>& r3, const Vec3<S>& r3_dot) const noexcept {
     return F_dot.dot(r3) + F.dot(r3_dot);
@@ -73,7 +73,7 @@ struct WeightedThrustLaw {
     const S den_dot = S(2) * (rho - S(1)) * s * c * omega;
     return (num_dot * den - num * den_dot) / (den * den);
   }
-  /// 6DOF (spec 2.5): W = diag(sqrt(rho), sqrt(rho), 1),
+  /// 6DOF (docs/chapter5.md#sec-2.3): W = diag(sqrt(rho), sqrt(rho), 1),
   /// T/m = (W r3).(W F) / |W r3|^2 = (rho r3h.Fh + r3z Fz) / (rho |r3h|^2 + r3z^2);
   /// rho = 0 gives vertical feedback linearisation T/m = (a_dz + g) / (cos theta cos phi).
   S value(const Vec3<S>& F, const Vec3<S>& r) const noexcept {

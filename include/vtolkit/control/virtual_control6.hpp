@@ -1,4 +1,4 @@
-// Virtual controls of the 6DOF control point (Chapter 5; spec chapters5-7.md sections 2-3): the
+// Virtual controls of the 6DOF control point (Chapter 5; docs/chapter5.md#sec-2.1, #sec-5, #sec-6): the
 // desired acceleration a_d of lambda and its first two derivatives along the closed loop, for
 // set-point and reference tracking.
 //

@@ -12,7 +12,7 @@
 //            [ -st cf cp + sf sp cp sf + st cf sp   ct cf ]      t = theta, p = psi)
 //   eta' = T(eta) Omega,  T = (1/ct) [ cp  -sp  0 ; sp ct  cp ct  0 ; -cp st  sp st  ct ]   (2.28)-(2.29)
 //
-// Derivation of (2.29) (spec chapters5-7.md, errata: verified): Omega = phi' (RyRz)^T ex +
+// Derivation of (2.29) (checked correct: docs/thesis-errata.md#2.29): Omega = phi' (RyRz)^T ex +
 // theta' Rz^T ey + psi' ez = W(eta) eta' with W = [cp ct, sp, 0; -sp ct, cp, 0; st, 0, 1]; T = W^-1,
 // det W = ct. Rows 1-2 of T have a zero third column: phi' and theta' do not depend on wz, and
 // r3 = R ez = (st, -ct sf, ct cf) does not depend on psi (the reason for this angle set).

@@ -7,7 +7,7 @@
 //   I Omega' = -Omega x I Omega + l Ty ex - l Tx ey + tau_z ez,  I = diag(Ixx, Ixx, Izz)  (2.43)
 //
 // As a general vehicle (2.30): tau = (l Ty, -l Tx, tau_z), Fc = E tau = (Tx, Ty, 0) with E of (2.38).
-// (2.44) prints E with the wrong sign in its first row and tau_x for tau_z; NOTES.md.
+// (2.44) prints E with the wrong sign in its first row and tau_x for tau_z; docs/thesis-errata.md#2.44.
 //
 // Control point (2.46): lambda = x + c r3, sigma = v + R (Omega x c ez), r3 = R ez, the point a
 // distance c ahead of the CG on the thrust axis. With r3'' = R(Omega' x ez + Omega x (Omega x ez)):

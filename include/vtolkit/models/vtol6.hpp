@@ -13,7 +13,7 @@
 // point a distance l from the CG on the body z axis is tau = p x Fc. The symmetric vehicle (2.43)
 // has tau_x = l Ty, tau_y = -l Tx, which is p = -l ez: the force acts *below* the CG, so
 // tau = -l ez x Fc. (The printed (2.36) tau = l ez x Fc, a force above the CG, contradicts (2.38)
-// and (2.43); NOTES.md.) Solving Fc = E tau (2.37) gives
+// and (2.43); docs/thesis-errata.md#2.36.) Solving Fc = E tau (2.37) gives
 //   E = [0 -1/l 0; 1/l 0 0; 0 0 0]             (2.38), consistent with (2.43)
 // `coupling_matrix(l)` returns it; l < 0 models the force above the CG (the convention of (2.36)).
 #pragma once
