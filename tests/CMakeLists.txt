@@ -20,3 +20,11 @@ add_test(NAME cli_tests
   COMMAND ${VTOLKIT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>")
+
+# The installed package: install into a temporary prefix, build tests/package/consumer against it
+# with find_package(vtolkit), and run the installed CLI with the source tree out of reach.
+add_test(NAME package_tests
+  COMMAND ${VTOLKIT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/package
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties(package_tests PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>;VTOLKIT_BUILD_DIR=${PROJECT_BINARY_DIR};VTOLKIT_CMAKE=${CMAKE_COMMAND};VTOLKIT_GENERATOR=${CMAKE_GENERATOR};VTOLKIT_CXX=${CMAKE_CXX_COMPILER};PYTHONDONTWRITEBYTECODE=1")
