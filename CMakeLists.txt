@@ -74,7 +74,8 @@ target_link_libraries(vtolkit PRIVATE vtolkit_app CLI11::CLI11 vtolkit_warnings)
 
 # ---- installation: find_package(vtolkit CONFIG) gives vtolkit::core and vtolkit::sim ------------
 # Components: `development` (headers, CMake package), `runtime` (the CLI, its scenarios and plot
-# scripts). `cmake --install BUILD --prefix P` installs both (and the Python module, if built).
+# scripts), `python` (the module, python/CMakeLists.txt). `cmake --install BUILD --prefix P`
+# installs all three.
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT development)
 install(TARGETS vtolkit_core EXPORT vtolkitCoreTargets COMPONENT development)
 install(TARGETS vtolkit_sim EXPORT vtolkitSimTargets COMPONENT development)

@@ -46,8 +46,8 @@ endforeach()
 add_custom_target(vtolkit_python_package ALL DEPENDS ${VTOLKIT_PY_COPIES})
 add_dependencies(vtolkit_python vtolkit_python_package)
 
-install(TARGETS vtolkit_python LIBRARY DESTINATION ${VTOLKIT_PYTHON_INSTALL_DIR}/vtolkit)
-install(FILES ${VTOLKIT_PY_SOURCES} DESTINATION ${VTOLKIT_PYTHON_INSTALL_DIR}/vtolkit)
+install(TARGETS vtolkit_python LIBRARY DESTINATION ${VTOLKIT_PYTHON_INSTALL_DIR}/vtolkit COMPONENT python)
+install(FILES ${VTOLKIT_PY_SOURCES} DESTINATION ${VTOLKIT_PYTHON_INSTALL_DIR}/vtolkit COMPONENT python)
 
 # --- tests: pytest on tests/python, and the examples run as tests so they cannot rot --------------
 if(VTOLKIT_BUILD_TESTS)

@@ -63,6 +63,11 @@ def test_the_install_has_the_package_headers_cli_and_data(prefix):
     assert not list(prefix.rglob("vtolkit-data-dir.txt"))
     text = "\n".join(f.read_text() for f in (prefix / "share/cmake/vtolkit").glob("*.cmake"))
     assert str(SOURCE) not in text
+    # No path of the source tree is compiled into the CLI (sanitizer builds embed source file
+    # names for their reports, so the check only applies to ordinary builds).
+    binary = (prefix / "bin/vtolkit").read_bytes()
+    if b"AddressSanitizer" not in binary:
+        assert str(SOURCE).encode() not in binary
 
 
 def test_a_consumer_project_builds_against_the_install(prefix, tmp_path):
@@ -137,6 +142,20 @@ def test_without_its_data_the_cli_says_where_it_looked_and_writes_nothing(prefix
             cwd=tmp_path, env=clean_env(VTOLKIT_DATA_DIR=str(tmp_path)))
     assert r.returncode == 2 and "has no scenarios/" in r.stderr, r.stderr
     assert not (tmp_path / "out2").exists()
+
+
+def test_the_installed_python_module_reproduces_with_the_installed_data(prefix, tmp_path):
+    build = Path(env_or_skip("VTOLKIT_BUILD_DIR"))
+    if not list((build / "python" / "vtolkit").glob("_core*.so")):
+        pytest.skip("the Python module is not built (VTOLKIT_BUILD_PYTHON=OFF)")
+    r = run([env_or_skip("VTOLKIT_CMAKE"), "--install", build, "--prefix", prefix, "--component", "python"])
+    assert r.returncode == 0, r.stdout + r.stderr
+    site = prefix / "lib/python3/dist-packages"
+    code = ("import vtolkit; r = vtolkit.reproduce('fig3.6', 'out', plot=False); "
+            "print(len(r['files']), r['output_dir'])")
+    r = run(["/usr/bin/python3", "-c", code], cwd=tmp_path, env=clean_env(PYTHONPATH=str(site)))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert r.stdout.split()[0] == "4" and list((tmp_path / "out").glob("*.csv"))
 
 
 def test_the_installed_cli_plots_with_the_installed_scripts(prefix, tmp_path):
