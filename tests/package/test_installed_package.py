@@ -88,7 +88,7 @@ def test_a_consumer_project_builds_against_the_install(prefix, tmp_path):
     assert "u1 = 1.9106" in r.stdout  # 2 cos(0.3) = 1.910672978251212
 
 
-def test_a_version_the_install_cannot_satisfy_is_refused(prefix, tmp_path):
+def test_a_version_or_component_the_install_cannot_satisfy_is_refused(prefix, tmp_path):
     cmake = env_or_skip("VTOLKIT_CMAKE")
     (tmp_path / "CMakeLists.txt").write_text(
         "cmake_minimum_required(VERSION 3.22)\nproject(p LANGUAGES NONE)\n"
@@ -96,6 +96,31 @@ def test_a_version_the_install_cannot_satisfy_is_refused(prefix, tmp_path):
     r = run([cmake, "-S", tmp_path, "-B", tmp_path / "b", f"-DCMAKE_PREFIX_PATH={prefix}"])
     assert r.returncode != 0
     assert "vtolkit" in r.stderr and "9.0" in r.stderr
+    (tmp_path / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.22)\nproject(p LANGUAGES NONE)\n"
+        "find_package(vtolkit CONFIG REQUIRED COMPONENTS quaternion)\n")
+    r = run([cmake, "-S", tmp_path, "-B", tmp_path / "c", f"-DCMAKE_PREFIX_PATH={prefix}"])
+    assert r.returncode != 0 and "quaternion" in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("components, targets", [
+    ("COMPONENTS core", {"vtolkit::core": "Eigen3::Eigen"}),
+    ("COMPONENTS sim", {"vtolkit::core": "Eigen3::Eigen", "vtolkit::sim": "vtolkit::core;Boost::boost"}),
+    ("", {"vtolkit::core": "Eigen3::Eigen", "vtolkit::sim": "vtolkit::core;Boost::boost"}),
+])
+def test_components_define_their_targets_and_dependencies(prefix, tmp_path, components, targets):
+    cmake = env_or_skip("VTOLKIT_CMAKE")
+    (tmp_path / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.22)\nproject(p LANGUAGES NONE)\n"
+        f"find_package(vtolkit 0.1 CONFIG REQUIRED {components})\n"
+        "foreach(t vtolkit::core vtolkit::sim)\n  if(TARGET ${t})\n"
+        "    get_target_property(l ${t} INTERFACE_LINK_LIBRARIES)\n"
+        "    message(STATUS \"target ${t}: ${l}\")\n  endif()\nendforeach()\n")
+    r = run([cmake, "-S", tmp_path, "-B", tmp_path / "b", f"-DCMAKE_PREFIX_PATH={prefix}"])
+    assert r.returncode == 0, r.stdout + r.stderr
+    found = dict(line.split("target ", 1)[1].split(": ", 1) for line in r.stdout.splitlines()
+                 if line.startswith("-- target "))
+    assert found == targets
 
 
 def read_rows(path: Path) -> list[list[str]]:
