@@ -63,10 +63,11 @@ def test_the_install_has_the_package_headers_cli_and_data(prefix):
     assert not list(prefix.rglob("vtolkit-data-dir.txt"))
     text = "\n".join(f.read_text() for f in (prefix / "share/cmake/vtolkit").glob("*.cmake"))
     assert str(SOURCE) not in text
-    # No path of the source tree is compiled into the CLI (sanitizer builds embed source file
-    # names for their reports, so the check only applies to ordinary builds).
+    # No path of the source tree is compiled into the CLI. Debug information and AddressSanitizer's
+    # instrumentation record source file names for debuggers and reports, so the check applies to
+    # builds without either (the release preset).
     binary = (prefix / "bin/vtolkit").read_bytes()
-    if b"AddressSanitizer" not in binary:
+    if b".debug_info" not in binary and b"__asan" not in binary:
         assert str(SOURCE).encode() not in binary
 
 
