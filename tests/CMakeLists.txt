@@ -9,8 +9,22 @@ target_compile_definitions(vtolkit_tests PRIVATE
   VTOLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(vtolkit_tests DISCOVERY_TIMEOUT 60)
 
+# The public headers alone: a translation unit that sees only include/ (vtolkit::core), e.g. the
+# AutoDiffScalar support vtolkit/math/autodiff.hpp.
+add_executable(vtolkit_public_header_tests public_headers/autodiff_header_test.cpp)
+target_link_libraries(vtolkit_public_header_tests PRIVATE vtolkit::core GTest::gtest_main vtolkit_warnings)
+gtest_discover_tests(vtolkit_public_header_tests DISCOVERY_TIMEOUT 60)
+
 # Command-line tests: the real binary, its exit codes, messages and files.
 add_test(NAME cli_tests
   COMMAND ${VTOLKIT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>")
+
+# The installed package: install into a temporary prefix, build tests/package/consumer against it
+# with find_package(vtolkit), and run the installed CLI with the source tree out of reach.
+add_test(NAME package_tests
+  COMMAND ${VTOLKIT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/package
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties(package_tests PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>;VTOLKIT_BUILD_DIR=${PROJECT_BINARY_DIR};VTOLKIT_CMAKE=${CMAKE_COMMAND};VTOLKIT_GENERATOR=${CMAKE_GENERATOR};VTOLKIT_CXX=${CMAKE_CXX_COMPILER};PYTHONDONTWRITEBYTECODE=1")

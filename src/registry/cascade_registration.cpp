@@ -360,7 +360,7 @@ ControllerEntry cascade_entry() {
       "gains, the vertical axis c21/c22; b0 defaults to g/2.";
   e.thesis =
       "Ch. 3 (3.17)-(3.37), (3.56), (3.62), (3.69)-(3.70); Ch. 4 (4.2), (4.14)-(4.17), (4.18)-(4.24), "
-      "(4.44)-(4.45); Ch. 5 (docs/chapter5.md)";
+      "(4.44)-(4.45); Ch. 5 (derived: docs/chapter5.md, docs/derivations.md#chapter5)";
   e.plants = {"pvtol", "symmetric-vtol"};
   e.params = {
 choice("thrust_law", "modified-nonnegative",

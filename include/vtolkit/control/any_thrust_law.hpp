@@ -2,9 +2,9 @@
 // time should use the concrete type instead; this wrapper costs one switch per call.
 #pragma once
 
+#include <cstddef>
+#include <utility>
 #include <variant>
-
-#include <boost/mp11/algorithm.hpp>
 
 #include "vtolkit/control/thrust_law.hpp"
 #include "vtolkit/math/inline.hpp"
@@ -49,14 +49,20 @@ struct AnyThrustLaw {
   }
 
  private:
-  /// A switch on the alternative's index generated for every alternative of Variant by
-  /// Boost.Mp11's mp_with_index (a switch for up to 16 alternatives): unlike std::visit (a table
-  /// of function pointers in GCC 12) it inlines, which measured ~9% of a campaign's time. A law
-  /// added to Variant is dispatched without editing this function.
+  /// A chain of index comparisons generated for every alternative of Variant (a fold over
+  /// std::index_sequence; the compiler turns it into a switch): unlike std::visit (a table of
+  /// function pointers in GCC 12) it inlines, which measured ~9% of a campaign's time. A law added
+  /// to Variant is dispatched without editing this function. (The registry uses Boost.Mp11's
+  /// mp_with_index for the same job; the core keeps to Eigen and the standard library.)
   template <class F>
   VTOLKIT_ALWAYS_INLINE S dispatch(F&& f) const noexcept {
-    return boost::mp11::mp_with_index<law_count>(law.index(),
-                                                 [&](auto i) -> S { return f(*std::get_if<i>(&law)); });
+    return dispatch_impl(f, std::make_index_sequence<law_count>{});
+  }
+  template <class F, std::size_t... I>
+  VTOLKIT_ALWAYS_INLINE S dispatch_impl(F& f, std::index_sequence<I...>) const noexcept {
+    S r{};
+    (void)((law.index() == I && (r = f(*std::get_if<I>(&law)), true)) || ...);
+    return r;
   }
 };
 
