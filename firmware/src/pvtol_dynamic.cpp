@@ -1,0 +1,6 @@
+// PVTOL cascades with the dynamic virtual control (fw_controllers.hpp).
+#include "fw_controller_defs.hpp"
+
+using namespace vtolkit;
+using namespace vtolkit::fw;
+VTOLKIT_FW_PVTOL_DYNAMIC(VTOLKIT_FW_DEFINE_PVTOL)
