@@ -33,7 +33,7 @@ target_include_directories(vtolkit_fw_options SYSTEM INTERFACE ${VTOLKIT_EIGEN_D
 target_include_directories(vtolkit_fw_options INTERFACE ${VTOLKIT_ROOT}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 add_library(vtolkit_fw_controllers STATIC
-  src/pvtol_plain.cpp src/pvtol_saturated.cpp src/pvtol_dynamic.cpp src/cascade6.cpp src/fw_stream.cpp)
+  src/pvtol_plain.cpp src/pvtol_saturated.cpp src/pvtol_dynamic.cpp src/cascade6.cpp src/fw_stream.cpp src/float_to_int64.c)
 target_link_libraries(vtolkit_fw_controllers PUBLIC vtolkit_fw_options)
 
 set(VTOLKIT_FW_LD ${CMAKE_CURRENT_SOURCE_DIR}/target/mps2_an386.ld)
