@@ -2,7 +2,7 @@
 PY := /usr/bin/python3
 JOBS ?= 2
 
-.PHONY: all deps build demo test test-sanitize bench format clean
+.PHONY: all deps build demo test test-sanitize bench format clean firmware firmware-report
 
 all: build
 
@@ -32,3 +32,10 @@ format:
 
 clean:
 	rm -rf build out
+
+# Firmware (docs/firmware.md): the Cortex-M4F build and its QEMU checks; the budget table.
+firmware: deps
+	$(PY) firmware/fwcheck.py test
+
+firmware-report: deps
+	$(PY) firmware/fwcheck.py report

@@ -220,7 +220,10 @@ def elf_checks(bdir, names):
         if su_root and su_root[0][0] != funcs[root]["frame"]:
             failures.append(f"{name}: stack frame of {root} from the disassembly ({funcs[root]['frame']} B) differs from -fstack-usage ({su_root[0][0]} B)")
         flash = sum(sizes.get(f, (0, ""))[0] for f in reach)
-        ram = sizes.get(f"_ZN7vtolkit2fw16vtk_fw_instance_{name}E", (0, ""))[0]
+        inst = f"vtk_fw_instance_{name}"
+        ram = sizes.get(f"_ZN7vtolkit2fw{len(inst)}{inst}E", (0, ""))[0]
+        if not ram:
+            failures.append(f"{name}: no controller instance {inst} in the image")
         libm = sorted(f for f in reach if not f.startswith(("_Z", "vtk_fw")))
         rows[name] = {"stack_static": stack, "flash": flash, "ram": ram, "functions": len(reach), "libm": libm}
     dyn = [k for k, v in su.items() if v[1] != "static"]
@@ -330,15 +333,16 @@ def check(opt, fw_host, names, report):
 
 
 def table(results, names):
-    lines = ["| controller | flash B (-Os / -O2) | RAM B | stack B static / measured (-Os) | instructions max / mean (-Os) | instructions max (-O2) |",
-             "|---|---|---|---|---|---|"]
-    os_, o2 = results["-Os"], results.get("-O2")
+    lines = ["| controller | flash B -Os / -O2 | RAM B | stack B static -Os / -O2 | stack B measured -Os / -O2 "
+             "| instructions max -Os / -O2 | instructions mean -Os / -O2 |",
+             "|---|---|---|---|---|---|---|"]
+    a, b = results["-Os"], results["-O2"]
     for n in names:
-        v, s = os_[0][n], os_[1][n]
-        f2 = f" / {o2[1][n]['flash']}" if o2 else ""
-        i2 = f"{o2[0][n]['insns_max']}" if o2 else "-"
-        lines.append(f"| {n} | {s['flash']}{f2} | {s['ram']} | {s['stack_static']} / {v['stack_measured']} | "
-                     f"{v['insns_max']} / {v['insns_mean']:.0f} | {i2} |")
+        lines.append(f"| {n} | {a[1][n]['flash']} / {b[1][n]['flash']} | {a[1][n]['ram']} | "
+                     f"{a[1][n]['stack_static']} / {b[1][n]['stack_static']} | "
+                     f"{a[0][n]['stack_measured']} / {b[0][n]['stack_measured']} | "
+                     f"{a[0][n]['insns_max']} / {b[0][n]['insns_max']} | "
+                     f"{a[0][n]['insns_mean']:.0f} / {b[0][n]['insns_mean']:.0f} |")
     return "\n".join(lines)
 
 
@@ -359,13 +363,14 @@ def main():
         print()
         print(table(results, names))
         print()
-        for fam, (insn_t, stack_t) in TARGETS.items():
-            fam_names = [n for n in names if n.startswith(fam)]
-            over = [n for n in fam_names if results["-Os"][0][n]["insns_max"] > insn_t or
-                    (stack_t and results["-Os"][1][n]["stack_static"] > stack_t)]
-            print(f"{fam}: targets <= {insn_t} instructions" + (f", <= {stack_t} B stack" if stack_t else "") +
-                  f" per update (-Os): {len(fam_names) - len(over)} of {len(fam_names)} within"
-                  + (f"; over: {', '.join(over)}" if over else ""))
+        for opt in ("-Os", "-O2"):
+            for fam, (insn_t, stack_t) in TARGETS.items():
+                fam_names = [n for n in names if n.startswith(fam)]
+                over = [n for n in fam_names if results[opt][0][n]["insns_max"] > insn_t or
+                        (stack_t and results[opt][1][n]["stack_static"] > stack_t)]
+                print(f"{opt} {fam}: target <= {insn_t} instructions" + (f", <= {stack_t} B static stack" if stack_t else "") +
+                      f" per update: {len(fam_names) - len(over)} of {len(fam_names)} within"
+                      + (f"; over: {', '.join(over)}" if over else ""))
         libm = sorted({f for s in results["-Os"][1].values() for f in s["libm"]})
         print(f"library functions on the update paths: {', '.join(libm)}")
     for f in failures:
