@@ -15,6 +15,7 @@
 #include "aero/aero_samples.hpp"
 #include "aero/rbf_fit.hpp"
 #include "io/atomic_file.hpp"
+#include "io/output_paths.hpp"
 #include "scenario/config_error.hpp"
 
 namespace vtolkit::app {
@@ -169,6 +170,8 @@ int fit(const AeroCommand::Options& o, int argc, char** argv) {
   f.width_factor = o.width;
   f.seed = o.seed;
   if (!o.output.empty()) check_output_target(o.output);
+  if (!o.output.empty() && same_file(o.output, o.data))
+    bad_option("-o", o.output + " is the data file; choose another output");
 
   const AeroSamples data = read_aero_samples(o.data, f.re_scale == aero::ReynoldsScale::linear);
   RbfFitResult r;

@@ -6,6 +6,7 @@
 //   vtolkit aero fit DATA.csv [--centres NxM] [--ridge R] [-o model.yaml] (apps/vtolkit/aero_command.cpp)
 // Exit status: 0 success; 2 bad input (file:line:col: key: message on stderr, nothing written);
 // 3 the simulation ended early (diverged, singular or max_steps: outputs hold the run up to then);
+// 4 an output could not be written (a full disk, a file-size limit: the message says which file);
 // 130 a campaign was interrupted (SIGINT/SIGTERM): finished rows are kept, --resume continues.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -22,6 +23,8 @@
 #include "aero_command.hpp"
 #include "campaign/campaign.hpp"
 #include "io/atomic_file.hpp"
+#include "io/io_error.hpp"
+#include "io/output_paths.hpp"
 #include "io/run_output.hpp"
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
@@ -30,11 +33,39 @@
 
 namespace {
 
+/// Set by SIGINT/SIGTERM. The handler is installed first thing in main, so that a signal that
+/// arrives while a campaign is still loading stops it cleanly instead of killing the process
+/// half-way through creating its directory.
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+/// Installs them during static initialisation, before main and the libraries' initialisers that
+/// follow it; main installs them again (idempotent) in case the order put this one late.
+const struct StopHandlersAtStartup {
+  StopHandlersAtStartup() { install_stop_handlers(); }
+} g_stop_handlers_at_startup;
+
+void restore_default_signals() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
 using namespace vtolkit;
 using namespace vtolkit::app;
 
+constexpr const char* kCommandLine = "<command line>";
 constexpr int kExitBadInput = 2;
 constexpr int kExitRunFailed = 3;
+constexpr int kExitIoError = 4;
+constexpr int kExitInterrupted = 130;
 
 std::string fmt(double v, int prec = 4) {
   char b[64];
@@ -94,6 +125,13 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
   const Scenario s = load_scenario_file(file, overrides);
   for (const std::string* out : {&csv, &summary})
     if (!out->empty()) check_output_target(*out);
+  // an output that names the scenario (or the other output) would replace it
+  if (!csv.empty() && same_file(csv, file))
+    throw ConfigError(kCommandLine, 1, 1, "-o", csv + " is the scenario file; choose another output");
+  if (!summary.empty() && same_file(summary, file))
+    throw ConfigError(kCommandLine, 1, 1, "--summary", summary + " is the scenario file; choose another output");
+  if (!csv.empty() && !summary.empty() && same_file(csv, summary))
+    throw ConfigError(kCommandLine, 1, 1, "--summary", summary + " is also the -o file; choose two outputs");
   const RunResult r = run_scenario(s, !csv.empty());
   if (!csv.empty()) write_file_atomically(csv, [&](std::ostream& o) { write_csv(o, r.series); });
   if (!summary.empty())
@@ -108,9 +146,6 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
   return 0;
 }
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
-
 int cmd_mc(const std::string& file, const std::vector<std::string>& sets, std::string out_dir,
            unsigned threads, bool resume) {
   std::vector<Override> overrides;
@@ -123,16 +158,17 @@ int cmd_mc(const std::string& file, const std::vector<std::string>& sets, std::s
   o.resume = resume;
   o.progress = isatty(STDERR_FILENO) != 0;
   o.stop = &g_stop;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  if (g_stop.load()) {  // interrupted while loading: nothing was written
+    std::cerr << file << ": interrupted before the campaign started; nothing written\n";
+    return kExitInterrupted;
+  }
   const CampaignOutcome r = run_campaign(spec, o);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  restore_default_signals();
   if (!r.complete) {
     std::cerr << file << ": interrupted after " << r.runs_done << " of " << spec.runs
               << " runs; rows so far are in " << out_dir
               << "/runs.csv.partial; continue with --resume\n";
-    return 130;
+    return kExitInterrupted;
   }
   std::cout << spec.name << ": " << spec.runs << " runs x " << spec.controllers.size()
             << " controllers";
@@ -212,6 +248,7 @@ int cmd_list() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  install_stop_handlers();
   CLI::App app{"vtolkit: Lyapunov-based cascade control of VTOL aircraft (Wood, 2007)"};
   app.require_subcommand(1);
 
@@ -261,6 +298,10 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  if (!mc->parsed()) {  // only campaigns stop gracefully; everything else ends at the signal
+    restore_default_signals();
+    if (g_stop.load()) return kExitInterrupted;
+  }
   try {
     if (run->parsed()) return cmd_run(file, sets, csv, summary, quiet);
     if (list->parsed()) return cmd_list();
@@ -270,6 +311,12 @@ int main(int argc, char** argv) {
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
+  } catch (const IoError& e) {
+    std::cerr << "vtolkit: " << e.what() << "\n";
+    return kExitIoError;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "vtolkit: " << e.what() << "\n";
+    return kExitIoError;
   } catch (const std::exception& e) {
     std::cerr << "vtolkit: " << e.what() << "\n";
     return kExitBadInput;

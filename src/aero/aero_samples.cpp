@@ -14,6 +14,8 @@ namespace vtolkit::app {
 namespace {
 
 constexpr double kHalfPi = 1.57079632679489661923;
+/// Largest |CN| accepted: a normal-force coefficient is of order 1 (a cylinder in cross flow: 1.2).
+constexpr double kMaxAbsCn = 1.0e6;
 
 struct Field {
   std::string text;
@@ -109,6 +111,10 @@ AeroSamples parse_aero_samples(const std::string& text, const std::string& sourc
       throw ConfigError(source, number, f[col_re].column, "Re",
                         std::string("expected Re ") + (allow_zero_re ? ">= 0" : "> 0") +
                             " (the network's Re axis is logarithmic), got " + f[col_re].text);
+    if (!(std::abs(s.cn) <= kMaxAbsCn))
+      throw ConfigError(source, number, f[col_cn].column, "CN",
+                        "expected |CN| <= 1e6 (a normal-force coefficient; larger values overflow the "
+                        "least-squares fit), got " + f[col_cn].text);
     if (std::abs(s.alpha) > kHalfPi * (1 + 1e-12)) {
       std::string hint = std::abs(s.alpha) <= 90.0 ? " (degrees? the column is in radians)" : "";
       throw ConfigError(source, number, f[col_alpha].column, "alpha",

@@ -26,7 +26,7 @@ struct AeroSamples {
 /// and lines starting with '#' are skipped; fields may be surrounded by spaces. Checks: the file
 /// can be read, the header has the three columns once each, every row has the header's number of
 /// fields, every value is a finite number, Re > 0 (Re >= 0 if `allow_zero_re`) and
-/// |alpha| <= pi/2 (with a hint if the values look like degrees), at least one row.
+/// |CN| <= 1e6, |alpha| <= pi/2 (with a hint if the values look like degrees), at least one row.
 AeroSamples read_aero_samples(const std::string& path, bool allow_zero_re = false);
 
 /// The same from text (`source` names it in messages).

@@ -176,6 +176,9 @@ RbfFitResult fit_rbf(const std::vector<AeroSample>& data, const RbfFitOptions& o
   const Solution s = solve(G, y, o.ridge, o.solver);
   r.all = errors(G, y, s.w);
   if (test.empty()) r.training = r.all;
+  if (!s.w.allFinite() || !std::isfinite(r.all.rms) || !std::isfinite(r.all.max))
+    throw RbfFitError("the least-squares fit gave non-finite weights or errors (|w| = " +
+                      std::to_string(s.w.norm()) + "); scale CN or add a --ridge");
   for (int i = 0; i < n; ++i) r.network.weights[std::size_t(i)] = s.w(i);
   r.rows = std::size_t(G.rows());
   r.cols = std::size_t(G.cols());

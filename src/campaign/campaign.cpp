@@ -1,9 +1,10 @@
 #include "campaign/campaign.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_pipeline.h>
 #include <unistd.h>
-#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <cmath>
@@ -12,14 +13,13 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <sstream>
 #include <thread>
 
 #include "campaign/random_stream.hpp"
 #include "campaign/statistics.hpp"
 #include "io/atomic_file.hpp"
-#include "registry/parameters.hpp"
+#include "io/io_error.hpp"
 #include "registry/registry.hpp"
 #include "vtolkit/math/rotation.hpp"
 
@@ -28,417 +28,27 @@ namespace fs = std::filesystem;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& file, const YAML::Node& node, const std::string& key,
-                       const std::string& message) {
-  int line = 1, col = 1;
-  if (node.IsDefined() && node.Mark().line >= 0) {
-    line = node.Mark().line + 1;
-    col = node.Mark().column + 1;
-  }
-  throw ConfigError(file, line, col, key, message);
-}
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
-  return s;
-}
-
-double number(const std::string& file, const YAML::Node& n, const std::string& key,
-              double min = -1e300, bool min_exclusive = false) {
-  double v = 0;
-  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v))
-    fail(file, n, key, "expected a number" + (n.IsScalar() ? ", got \"" + n.Scalar() + "\"" : std::string()));
-  if (!std::isfinite(v)) fail(file, n, key, "expected a finite number, got " + n.Scalar());
-  if (min_exclusive ? !(v > min) : !(v >= min)) {
-    std::ostringstream o;
-    o << "expected a number " << (min_exclusive ? "> " : ">= ") << min << ", got " << n.Scalar();
-    fail(file, n, key, o.str());
-  }
-  return v;
-}
-
-std::uint64_t integer(const std::string& file, const YAML::Node& n, const std::string& key,
-                      double min) {
-  const double v = number(file, n, key, min);
-  if (std::floor(v) != v || v > 9.0e15) fail(file, n, key, "expected an integer, got " + n.Scalar());
-  return static_cast<std::uint64_t>(v);
-}
-
-/// A scenario fragment (mapping) as overrides "prefix.key" with their positions in the file.
-void fragment_overrides(const std::string& file, const YAML::Node& map, const std::string& prefix,
-                        std::vector<Override>& out) {
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string k = prefix + "." + it->first.as<std::string>();
-    if (it->second.IsMap()) {
-      fragment_overrides(file, it->second, k, out);
-      continue;
-    }
-    if (!it->second.IsScalar()) fail(file, it->second, k, "expected a scalar value");
-    const YAML::Mark m = it->second.Mark();
-    Override o{k, it->second.Scalar(), file, m.line + 1, m.column + 1};
-    // keep strings that YAML would read as something else quoted
-    if (it->second.Tag() == "!") o.value = "'" + it->second.Scalar() + "'";
-    out.push_back(o);
-  }
-}
-
-const std::vector<std::string> kThesisKeys = {"initial_state.lambda_x", "initial_state.sigma_x",
-                                              "initial_state.lambda_y", "initial_state.sigma_y",
-                                              "initial_state.theta", "initial_state.omega"};
-
-const std::vector<std::string> kThesis6dofKeys = {
-    "initial_state.lambda_x", "initial_state.lambda_y", "initial_state.lambda_z",
-    "initial_state.sigma_x",  "initial_state.sigma_y",  "initial_state.sigma_z",
-    "initial_state.qw",       "initial_state.qx",       "initial_state.qy",
-    "initial_state.qz",       "initial_state.omega_x",  "initial_state.omega_y",
-    "initial_state.omega_z"};
-
-constexpr const char* kSamplerTypes = "thesis-3.64, thesis-3.64-6dof, uniform, normal, list, states";
-
 bool is_quaternion_key(const std::string& k) {
   return k == "initial_state.qw" || k == "initial_state.qx" || k == "initial_state.qy" ||
          k == "initial_state.qz";
 }
-
-}  // namespace
-
-std::vector<std::string> SamplerSpec::keys() const {
-  switch (kind) {
-    case Kind::thesis_3_64: return kThesisKeys;
-    case Kind::thesis_3_64_6dof: return kThesis6dofKeys;
-    case Kind::uniform:
-    case Kind::normal:
-    case Kind::list: return {key};
-    case Kind::states: {
-      std::vector<std::string> k;
-      std::set<std::string> seen;
-      for (const auto& st : states)
-        for (const auto& [name, v] : st)
-          if (seen.insert(name).second) k.push_back(name);
-      return k;
-    }
-  }
-  return {};
-}
-
-std::vector<std::string> CampaignSpec::sampled_keys() const {
-  std::vector<std::string> k;
-  for (const auto& s : sampling)
-    for (const auto& key_name : s.keys()) k.push_back(key_name);
-  return k;
-}
-
-const std::vector<std::string>& campaign_metric_names() {
-  static const std::vector<std::string> names = {
-      "cost_mu",     "cost_u1",  "cost_u2",    "cost_total", "peak_mu",     "peak_u1",
-      "min_u1",      "peak_abs_u2", "peak_psi", "initial_u1", "final_mu",   "final_theta",
-      "turns",       "settle_time"};
-  return names;
-}
-
-namespace {
-
-/// Whether an error on scenario/campaign key `key` is about the value a command-line override at
-/// `path` put there: the same key, a key below it or above it, the scenario key a `set.` override
-/// reaches, or the controller key a `controllers.LABEL.` override reaches.
-bool override_reaches(std::string path, std::string key) {
-  std::string k;  // list indices as the override spells them: sampling[0].reading -> sampling.0.reading
-  for (char ch : key) {
-    if (ch == '[') k += '.';
-    else if (ch != ']') k += ch;
-  }
-  key = k;
-  if (path.rfind("set.", 0) == 0) path = path.substr(4);
-  if (path.rfind("controllers.", 0) == 0) {
-    const auto dot = path.find('.', 12);
-    if (dot != std::string::npos) path = "controller." + path.substr(dot + 1);
-  }
-  auto below = [](const std::string& a, const std::string& b) { return a.size() > b.size() && a.rfind(b + ".", 0) == 0; };
-  return path == key || below(key, path) || below(path, key);
-}
-
-CampaignSpec load_campaign_impl(const std::string& path, const std::vector<Override>& overrides);
-
-}  // namespace
-
-CampaignSpec load_campaign_file(const std::string& path, const std::vector<Override>& overrides) {
-  try {
-    return load_campaign_impl(path, overrides);
-  } catch (const ConfigError& e) {
-    // A value that came from `--set` carries no position in the file (its node was parsed from the
-    // argument): name the command line instead of the file's 1:1.
-    if (e.file() == path && e.line() == 1 && e.column() == 1)
-      for (const auto& o : overrides)
-        if (o.origin_file.empty() && override_reaches(o.path, e.key()))
-          throw ConfigError("<command line --set>", 1, 1, e.key(), e.message());
-    throw;
-  }
-}
-
-namespace {
-
-CampaignSpec load_campaign_impl(const std::string& path, const std::vector<Override>& overrides) {
-  std::string text;
-  {
-    std::ifstream in(path);
-    if (!in) throw ConfigError(path, 1, 1, "", "cannot open the campaign file");
-    std::stringstream b;
-    b << in.rdbuf();
-    text = b.str();
-  }
-  auto load_root = [&] {
-    YAML::Node r;
-    try {
-      r = YAML::Load(text);
-    } catch (const YAML::ParserException& e) {
-      throw ConfigError(path, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
-    }
-    if (!r.IsMap()) throw ConfigError(path, 1, 1, "", "a campaign must be a YAML mapping");
-    apply_overrides(r, overrides);
-    return r;
-  };
-  YAML::Node root = load_root();
-  CampaignSpec c;
-  c.source = path;
-  const std::vector<std::string> allowed = {"name",     "description", "scenario", "set",
-                                            "controllers", "runs",     "seed",     "sampling",
-                                            "metrics",  "horizon"};
-  for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string k = it->first.as<std::string>();
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
-      fail(path, it->first, k, "unknown key; expected one of: " + join(allowed));
-  }
-  for (const char* req : {"scenario", "controllers", "sampling"})
-    if (!root[req]) fail(path, root, req, "missing required field");
-  if (root["name"]) c.name = root["name"].Scalar();
-  else c.name = fs::path(path).stem().string();
-  if (root["description"]) c.description = root["description"].Scalar();
-  if (root["seed"]) c.seed = integer(path, root["seed"], "seed", 0);
-  if (root["runs"]) c.runs = integer(path, root["runs"], "runs", 1);
-
-  // common overrides: `set` (a scenario fragment) and `horizon`
-  std::vector<Override> common;
-  if (root["set"]) {
-    if (!root["set"].IsMap()) fail(path, root["set"], "set", "expected a mapping (scenario fragment)");
-    for (auto it = root["set"].begin(); it != root["set"].end(); ++it) {
-      const std::string k = it->first.as<std::string>();
-      if (!it->second.IsMap()) fail(path, it->second, "set." + k, "expected a mapping (section)");
-      fragment_overrides(path, it->second, k, common);
-    }
-  }
-  if (root["horizon"]) {
-    const YAML::Node h = root["horizon"];
-    number(path, h, "horizon", 0.0, true);
-    common.push_back({"simulation.duration", h.Scalar(), path, h.Mark().line + 1, h.Mark().column + 1});
-  }
-
-  // metrics
-  if (root["metrics"]) {
-    const YAML::Node m = root["metrics"];
-    if (!m.IsSequence()) fail(path, m, "metrics", "expected a list of metric names");
-    for (std::size_t i = 0; i < m.size(); ++i) {
-      const std::string name = m[i].Scalar();
-      const auto& all = campaign_metric_names();
-      if (std::find(all.begin(), all.end(), name) == all.end())
-        fail(path, m[i], "metrics", "unknown metric \"" + name + "\"; expected one of: " + join(all));
-      c.metrics.push_back(name);
-    }
-  } else {
-    c.metrics = {"cost_mu", "cost_u1", "cost_u2", "cost_total", "peak_abs_u2", "settle_time"};
-  }
-
-  // sampling
-  {
-    const YAML::Node s = root["sampling"];
-    if (!s.IsSequence()) fail(path, s, "sampling", "expected a list of samplers");
-    std::set<std::string> keys_seen;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      const YAML::Node n = s[i];
-      const std::string at = "sampling[" + std::to_string(i) + "]";
-      if (!n.IsMap()) fail(path, n, at, "expected a mapping with a type");
-      if (!n["type"]) fail(path, n, at + ".type", std::string("missing required field; expected one of: ") + kSamplerTypes);
-      const std::string type = n["type"].Scalar();
-      SamplerSpec sp;
-      std::vector<std::string> known = {"type"};
-      auto need = [&](const char* k) {
-        known.push_back(k);
-        if (!n[k]) fail(path, n, at + "." + k, "missing required field for type " + type);
-        return n[k];
-      };
-      auto opt = [&](const char* k) {
-        known.push_back(k);
-        return n[k];
-      };
-      if (type == "thesis-3.64") {
-        sp.kind = SamplerSpec::Kind::thesis_3_64;
-        if (auto r = opt("reading")) {
-          if (r.Scalar() == "area") sp.area_reading = true;
-          else if (r.Scalar() == "radius-angle") sp.area_reading = false;
-          else fail(path, r, at + ".reading", "unknown value \"" + r.Scalar() + "\"; expected one of: area, radius-angle");
-        }
-        if (auto r = opt("position_radius")) sp.position_radius = number(path, r, at + ".position_radius", 0);
-        if (auto r = opt("velocity_radius")) sp.velocity_radius = number(path, r, at + ".velocity_radius", 0);
-        if (auto r = opt("theta_max")) sp.theta_max = number(path, r, at + ".theta_max", 0);
-        if (auto r = opt("omega_max")) sp.omega_max = number(path, r, at + ".omega_max", 0);
-      } else if (type == "thesis-3.64-6dof") {
-        sp.kind = SamplerSpec::Kind::thesis_3_64_6dof;
-        if (auto r = opt("reading")) {
-          if (r.Scalar() == "area") sp.area_reading = true;
-          else if (r.Scalar() == "radius-angle") sp.area_reading = false;
-          else fail(path, r, at + ".reading", "unknown value \"" + r.Scalar() + "\"; expected one of: area, radius-angle");
-        }
-        if (auto r = opt("position_radius")) sp.position_radius = number(path, r, at + ".position_radius", 0);
-        if (auto r = opt("velocity_radius")) sp.velocity_radius = number(path, r, at + ".velocity_radius", 0);
-        if (auto r = opt("tilt_max")) {
-          sp.tilt_max = number(path, r, at + ".tilt_max", 0);
-          if (sp.tilt_max > 3.141592653589793)
-            fail(path, r, at + ".tilt_max", "expected a number <= pi (the tilt of the thrust axis from Ez), got " + r.Scalar());
-        }
-        if (auto r = opt("yaw_max")) sp.yaw_max = number(path, r, at + ".yaw_max", 0);
-        if (auto r = opt("omega_max")) sp.omega_max = number(path, r, at + ".omega_max", 0);
-        if (auto r = opt("omega_z_max")) sp.omega_z_max = number(path, r, at + ".omega_z_max", 0);
-      } else if (type == "uniform" || type == "normal" || type == "list") {
-        const YAML::Node k = need("key");
-        sp.key = k.Scalar();
-        if (!is_numeric_scenario_key(sp.key))
-          fail(path, k, at + ".key", "not a numeric scenario key (e.g. initial_state.theta, model.epsilon, controller.gains.c11)");
-        if (type == "uniform") {
-          sp.kind = SamplerSpec::Kind::uniform;
-          sp.low = number(path, need("low"), at + ".low");
-          sp.high = number(path, need("high"), at + ".high");
-          if (!(sp.high >= sp.low)) fail(path, n["high"], at + ".high", "expected high >= low");
-        } else if (type == "normal") {
-          sp.kind = SamplerSpec::Kind::normal;
-          sp.mean = number(path, need("mean"), at + ".mean");
-          sp.std = number(path, need("std"), at + ".std", 0);
-        } else {
-          sp.kind = SamplerSpec::Kind::list;
-          const YAML::Node v = need("values");
-          if (!v.IsSequence() || v.size() == 0) fail(path, v, at + ".values", "expected a non-empty list of numbers");
-          for (std::size_t j = 0; j < v.size(); ++j) sp.values.push_back(number(path, v[j], at + ".values"));
-        }
-      } else if (type == "states") {
-        sp.kind = SamplerSpec::Kind::states;
-        const YAML::Node v = need("values");
-        if (!v.IsSequence() || v.size() == 0) fail(path, v, at + ".values", "expected a non-empty list of initial states");
-        for (std::size_t j = 0; j < v.size(); ++j) {
-          if (!v[j].IsMap()) fail(path, v[j], at + ".values", "expected a mapping of initial_state keys");
-          std::vector<std::pair<std::string, double>> st;
-          for (auto it = v[j].begin(); it != v[j].end(); ++it) {
-            const std::string key = "initial_state." + it->first.as<std::string>();
-            if (!is_numeric_scenario_key(key)) fail(path, it->first, at + ".values", "unknown initial_state key \"" + it->first.as<std::string>() + "\"");
-            st.emplace_back(key, number(path, it->second, key));
-          }
-          sp.states.push_back(st);
-        }
-        if (!c.runs) c.runs = sp.states.size();
-      } else {
-        fail(path, n["type"], at + ".type", "unknown sampler \"" + type + "\"; expected one of: " + kSamplerTypes);
-      }
-      for (auto it = n.begin(); it != n.end(); ++it) {
-        const std::string k = it->first.as<std::string>();
-        if (std::find(known.begin(), known.end(), k) == known.end())
-          fail(path, it->first, at + "." + k, "unknown key for sampler " + type + "; expected one of: " + join(known));
-      }
-      for (const auto& k : sp.keys())
-        if (!keys_seen.insert(k).second) fail(path, n, at, "key " + k + " is sampled twice");
-      c.sampling.push_back(sp);
-    }
-    // one coordinate set for the sampled initial state, one attitude form (6DOF)
-    bool cg = false, cp = false, angles = false, quaternion = false;
-    for (const auto& k : keys_seen) {
-      cg = cg || k == "initial_state.x" || k == "initial_state.vx" || k == "initial_state.y" || k == "initial_state.vy" ||
-           k == "initial_state.z" || k == "initial_state.vz";
-      cp = cp || k.rfind("initial_state.lambda", 0) == 0 || k.rfind("initial_state.sigma", 0) == 0;
-      angles = angles || k == "initial_state.roll" || k == "initial_state.pitch" || k == "initial_state.yaw";
-      quaternion = quaternion || is_quaternion_key(k);
-    }
-    if (cg && cp) fail(path, s, "sampling", "samples both CG (x, vx, y, vy, z, vz) and control-point (lambda_*, sigma_*) initial-state keys; use one set");
-    if (angles && quaternion) fail(path, s, "sampling", "samples both angles (roll, pitch, yaw) and quaternion (qw, qx, qy, qz) initial-state keys; use one");
-  }
-  if (!c.runs) fail(path, root, "runs", "missing required field (number of runs)");
-
-  // controllers: each a controller block over the template's controller
-  {
-    const YAML::Node ctrls = root["controllers"];
-    if (!ctrls.IsMap() || ctrls.size() == 0)
-      fail(path, ctrls, "controllers", "expected a mapping label -> controller block");
-    for (auto it = ctrls.begin(); it != ctrls.end(); ++it) {
-      const std::string label = it->first.as<std::string>();
-      if (label.empty() || label.find(',') != std::string::npos || label.find('"') != std::string::npos)
-        fail(path, it->first, "controllers", "a controller label must be non-empty, without commas or quotes");
-      std::vector<Override> ov = common;
-      if (it->second.IsMap()) fragment_overrides(path, it->second, "controller", ov);
-      else if (!it->second.IsNull()) fail(path, it->second, "controllers." + label, "expected a mapping (controller block)");
-      ControllerVariant v;
-      v.label = label;
-      const YAML::Node sc = root["scenario"];
-      if (sc.IsScalar()) {
-        const fs::path p = fs::path(path).parent_path() / sc.Scalar();
-        if (!fs::exists(p)) fail(path, sc, "scenario", "no such scenario file " + p.string());
-        v.scenario = load_scenario_file(p.string(), ov);
-      } else if (sc.IsMap()) {
-        YAML::Node fresh = load_root()["scenario"];  // a fresh copy, with this file's marks
-        v.scenario = load_scenario_node(fresh, path, ov);
-      } else {
-        fail(path, sc, "scenario", "expected a scenario file name or an inline scenario mapping");
-      }
-      c.controllers.push_back(std::move(v));
-    }
-  }
-
-  // every sampler fits the template's model, and every sampled key applies to it (probed on the
-  // first variant: `controllers` blocks change only the controller, so all share the model)
-  {
-    const Scenario& tpl = c.controllers.front().scenario;
-    const bool rigid = is_rigid_body_model(tpl.model.type);
-    const YAML::Node s = root["sampling"];
-    for (std::size_t i = 0; i < c.sampling.size(); ++i) {
-      const SamplerSpec& sp = c.sampling[i];
-      const YAML::Node n = s[i];
-      const std::string at = "sampling[" + std::to_string(i) + "]";
-      if (sp.kind == SamplerSpec::Kind::thesis_3_64 && rigid)
-        fail(path, n["type"], at + ".type",
-             "thesis-3.64 samples the PVTOL's initial state (lambda, sigma, theta, omega), but the template's "
-             "model is " + tpl.model.type + " (6DOF); use thesis-3.64-6dof");
-      if (sp.kind == SamplerSpec::Kind::thesis_3_64_6dof && !rigid)
-        fail(path, n["type"], at + ".type",
-             "thesis-3.64-6dof samples a 6DOF initial state, but the template's model is " + tpl.model.type +
-                 "; use thesis-3.64, or a model.type vtol6 or symmetric-vtol template");
-      for (const auto& k : sp.keys()) {
-        Scenario probe = tpl;
-        const std::string e = set_scenario_number(probe, k, 0.5);  // in range or not: only the key
-        if (e.rfind("not a numeric scenario key", 0) != 0) continue;
-        if (sp.kind == SamplerSpec::Kind::states) {
-          const YAML::Node v = n["values"];
-          for (std::size_t j = 0; j < v.size(); ++j)
-            for (auto it = v[j].begin(); it != v[j].end(); ++it)
-              if ("initial_state." + it->first.as<std::string>() == k)
-                fail(path, it->first, at + ".values", k + ": " + e);
-        }
-        if (n["key"]) fail(path, n["key"], at + ".key", e);
-        fail(path, n, at, k + ": " + e);
-      }
-    }
-  }
-
-  // fingerprint: the resolved campaign (after --set) and every resolved scenario
-  {
-    YAML::Emitter em;
-    em << root;
-    std::string f = std::string("vtolkit campaign v1\n") + em.c_str() + "\n";
-    for (const auto& v : c.controllers) f += "--- " + v.label + "\n" + v.scenario.resolved_yaml + "\n";
-    c.fingerprint = f;
-  }
-  return c;
-}
-
 struct RunRow {
   std::string text;  ///< the CSV rows of one run (all controllers)
 };
 
 std::string csv_number(double v) { return std::isfinite(v) ? format_double(v) : std::string(); }
+
+/// The `message` column: why a run is invalid or failed, as one field that needs no CSV quoting
+/// (commas become semicolons, double quotes single ones, line breaks spaces), so that every row of
+/// runs.csv splits on commas.
+std::string csv_message(std::string m) {
+  for (char& ch : m) {
+    if (ch == ',') ch = ';';
+    else if (ch == '"') ch = '\'';
+    else if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  return m;
+}
 
 }  // namespace
 
@@ -535,7 +145,7 @@ std::string header_line(const CampaignSpec& c) {
   for (const auto& k : c.sampled_keys()) h += "," + k;
   h += ",status,t_end";
   for (const auto& m : campaign_metric_names()) h += "," + m;
-  h += ",steps,rhs_evaluations,events";
+  h += ",steps,rhs_evaluations,events,message";
   return h;
 }
 
@@ -564,16 +174,16 @@ RunRow execute_run(const CampaignSpec& c, std::uint64_t i) {
     if (!invalid.empty()) {
       text += ",invalid,0";
       for (std::size_t m = 0; m < campaign_metric_names().size(); ++m) text += ",";
-      text += ",0,0,0\n";
+      text += ",0,0,0," + csv_message(invalid) + "\n";
       continue;
     }
     RunResult r;
     try {
       r = run_scenario(s, false);
-    } catch (const std::exception&) {
+    } catch (const std::exception& e) {
       text += ",failed,0";
       for (std::size_t m = 0; m < campaign_metric_names().size(); ++m) text += ",";
-      text += ",0,0,0\n";
+      text += ",0,0,0," + csv_message(e.what()) + "\n";
       continue;
     }
     const RunMetrics& m = r.metrics;
@@ -583,10 +193,42 @@ RunRow execute_run(const CampaignSpec& c, std::uint64_t i) {
       text += "," + csv_number(x);
     text += "," + (m.settle_time ? csv_number(*m.settle_time) : std::string());
     text += "," + std::to_string(r.report.steps) + "," + std::to_string(r.report.rhs_evaluations) +
-            "," + std::to_string(r.report.events) + "\n";
+            "," + std::to_string(r.report.events) + "," + csv_message(r.report.message) + "\n";
   }
   return {std::move(text)};
 }
+
+/// An exclusive flock(2) on OUTPUT_DIR/.vtolkit-mc.lock for the lifetime of the object; a second
+/// process on the same directory is refused (ConfigError) instead of interleaving its rows.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir) {
+    const std::string path = (dir / ".vtolkit-mc.lock").string();
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw_io_error(path, "cannot open the campaign lock file");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      char pid[32] = {0};
+      const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+      ::close(fd_);
+      if (error != EWOULDBLOCK) throw_io_error(path, "cannot lock the campaign directory", error);
+      std::string who = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string();
+      while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
+      throw ConfigError(dir.string(), 1, 1, "",
+                        "another vtolkit mc" + (who.empty() ? std::string() : " (pid " + who + ")") +
+                            " is running on this campaign directory; wait for it to finish (or stop it) "
+                            "before --resume, or choose another --output-dir");
+    }
+    const std::string me = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) == 0) (void)!::pwrite(fd_, me.data(), me.size(), 0);
+  }
+  ~DirectoryLock() { ::close(fd_); }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 /// Complete runs already in a partial runs file; truncates a torn tail. Returns the next index.
 std::uint64_t recover_partial(const std::string& path, const std::string& header,
@@ -630,9 +272,13 @@ CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
   const std::string final_runs = (dir / "runs.csv").string();
   const std::string summary = (dir / "summary.json").string();
   const std::string header = header_line(c);
+  const DirectoryLock lock(dir);  // held until this returns: one process per campaign directory
 
+  // a directory that an early interrupt left without any campaign file: --resume starts afresh
+  const bool resume =
+      o.resume && (fs::exists(spec_path) || fs::exists(partial) || fs::exists(final_runs));
   std::uint64_t start = 0;
-  if (o.resume) {
+  if (resume) {
     std::ifstream in(spec_path);
     std::stringstream b;
     b << in.rdbuf();
@@ -653,12 +299,10 @@ CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
   }
 
   if (start < c.runs) {
-    if (!fs::exists(partial)) {
-      std::ofstream f(partial, std::ios::binary);
-      f << header << "\n";
-    }
+    // the header is written atomically: a kill cannot leave a torn header that --resume refuses
+    if (!fs::exists(partial)) write_file_atomically(partial, [&](std::ostream& s) { s << header << "\n"; });
     std::ofstream f(partial, std::ios::binary | std::ios::app);
-    if (!f) throw std::runtime_error(partial + ": cannot open for writing");
+    if (!f) throw_io_error(partial, "cannot open for writing");
     const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
     std::uint64_t next = start, done = start;
@@ -703,19 +347,24 @@ CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
               ++done;
               if (++pending >= o.batch) {
                 f.flush();
+                if (!f) throw_io_error(partial, "write failed");
                 pending = 0;
               }
               progress(false);
             }));
     f.flush();
-    if (!f) throw std::runtime_error(partial + ": write failed");
+    if (!f) throw_io_error(partial, "write failed");
     f.close();
+    if (f.fail()) throw_io_error(partial, "write failed");
     progress(true);
     out.runs_done = done;
     if (stopped || done < c.runs) {
       out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return out;
     }
+    fs::rename(partial, final_runs);
+  } else if (fs::exists(partial)) {
+    // every run is in the partial file (interrupted between its last flush and the rename)
     fs::rename(partial, final_runs);
   }
   out.runs_done = c.runs;

@@ -1,5 +1,7 @@
 #include "io/atomic_file.hpp"
 
+#include "io/io_error.hpp"
+
 #include <unistd.h>
 
 #include <charconv>
@@ -23,20 +25,26 @@ void write_file_atomically(const std::string& path,
   std::vector<char> buf(templ.begin(), templ.end());
   buf.push_back('\0');
   const int fd = mkstemp(buf.data());
-  if (fd < 0) throw std::runtime_error(path + ": cannot create a temporary file in " + dir.string());
+  if (fd < 0) throw_io_error(path, "cannot create a temporary file in " + dir.string());
   close(fd);
   const std::string tmp(buf.data());
   try {
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::runtime_error(path + ": cannot open for writing");
+      if (!out) throw_io_error(path, "cannot open for writing");
+      errno = 0;
       fill(out);
       out.flush();
-      if (!out) throw std::runtime_error(path + ": write failed");
+      if (!out) throw_io_error(path, "write failed");
+      out.close();
+      if (out.fail()) throw_io_error(path, "write failed");
     }
+    std::error_code ec;
     fs::permissions(tmp, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
-                             fs::perms::others_read);
-    fs::rename(tmp, target);
+                             fs::perms::others_read, ec);
+    if (ec) throw IoError(path + ": cannot set permissions: " + ec.message());
+    fs::rename(tmp, target, ec);
+    if (ec) throw IoError(path + ": cannot rename the temporary file into place: " + ec.message());
   } catch (...) {
     std::remove(tmp.c_str());
     throw;

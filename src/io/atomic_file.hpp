@@ -8,7 +8,7 @@
 
 namespace vtolkit::app {
 
-/// Write `path` atomically; `fill` writes the content. Throws std::runtime_error on I/O failure
+/// Write `path` atomically; `fill` writes the content. Throws IoError (io/io_error.hpp) on I/O failure
 /// (the temporary file is removed and `path` is untouched).
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& fill);
 

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -10,12 +11,18 @@
 
 #include "aero/aero_config.hpp"
 #include "registry/parameters.hpp"
+#include "scenario/yaml_input.hpp"
 #include "vtolkit/math/rotation.hpp"
 
 namespace vtolkit::app {
 namespace {
 
 constexpr const char* kOverrideSource = "<command line --set>";
+/// Largest value of an integer key (below 2^53, so exact as a double and as std::size_t).
+constexpr double kMaxInteger = 9.0e15;
+/// Most output samples of one run (rows of the CSV; with the widest run, 33 columns, that is
+/// 264 MB of doubles held in memory).
+constexpr double kMaxOutputRows = 1.0e6;
 
 /// A flattened scalar entry: dotted key, node, and whether it came from --set.
 struct Entry {
@@ -40,6 +47,14 @@ class Parser {
       if (m.line >= 0) {
         line = m.line + 1;
         col = m.column + 1;
+      } else {
+        // a node with no position in the file was made by an override below `key` (--set
+        // nosuch.key=1 creates the section "nosuch"): name that override
+        for (const auto& o : overridden_)
+          if (o.path.rfind(key + ".", 0) == 0) {
+            if (o.origin_file.empty()) throw ConfigError(kOverrideSource, 1, 1, o.path, message);
+            throw ConfigError(o.origin_file, o.origin_line, o.origin_column, o.path, message);
+          }
       }
     }
     throw ConfigError(source_, line, col, key, message);
@@ -118,8 +133,15 @@ class Parser {
         if (!std::isfinite(v)) fail(node, key, "expected a finite number, got " + raw);
         if (p.kind == ParamKind::integer && std::floor(v) != v)
           fail(node, key, "expected an integer, got " + raw);
+        if (p.kind == ParamKind::integer && v > kMaxInteger)
+          fail(node, key, "expected an integer <= 9e15 (the limit of integer keys), got " + raw);
         const bool below = p.min_exclusive ? !(v > p.min) : !(v >= p.min);
-        if (below || v > p.max) fail(node, key, "expected " + expected(p) + ", got " + raw);
+        if (below || v > p.max) {
+          std::ostringstream o;  // the table's default bounds (+-1e300) are not printed by expected()
+          if (v > p.max && p.max >= 1e299) o << " (the limit is " << p.max << ")";
+          if (below && p.min <= -1e299) o << " (the limit is " << p.min << ")";
+          fail(node, key, "expected " + expected(p) + ", got " + raw + o.str());
+        }
         break;
       }
       case ParamKind::choice: {
@@ -273,8 +295,10 @@ const std::vector<NumericKey>& numeric_keys() {
       {"simulation.fixed_step", [](Scenario& s, double v) { s.simulation.options.fixed_step = v; }},
       {"simulation.control_rate",
        [](Scenario& s, double v) { s.simulation.options.control_rate = v; }},
-      {"simulation.max_steps",
-       [](Scenario& s, double v) { s.simulation.options.max_steps = static_cast<std::size_t>(v); }},
+      {"simulation.max_steps",  // validated 1 <= v <= kMaxInteger: the cast is defined
+       [](Scenario& s, double v) {
+         s.simulation.options.max_steps = static_cast<std::size_t>(std::clamp(v, 1.0, kMaxInteger));
+       }},
       {"simulation.divergence_threshold",
        [](Scenario& s, double v) { s.simulation.options.divergence_threshold = v; }},
       {"simulation.settle_tolerance", [](Scenario& s, double v) { s.simulation.settle_tolerance = v; }},
@@ -322,14 +346,15 @@ void apply_override(YAML::Node root, const Override& o) {
   for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
   YAML::Node value;
   try {
-    value = YAML::Load(o.value);
-  } catch (const YAML::Exception& e) {
-    fail_override(o, "value is not valid YAML: " + e.msg);
+    value = load_yaml_text(o.value, o.origin_file.empty() ? kOverrideSource : o.origin_file);
+  } catch (const ConfigError& e) {
+    fail_override(o, "value is not valid YAML: " + e.message());
   }
   // Walk down creating maps; yaml-cpp nodes are handles, so reassignment edits the tree.
   // A numeric part indexes an existing sequence (e.g. sampling.0.reading in a campaign).
+  // (digits only, and small enough to be an index: std::stoul would throw out_of_range)
   auto is_index = [](const std::string& p) {
-    return !p.empty() && p.find_first_not_of("0123456789") == std::string::npos;
+    return !p.empty() && p.size() <= 9 && p.find_first_not_of("0123456789") == std::string::npos;
   };
   std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -563,7 +588,8 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
     assign_numbers(sc, "model", v);
     if (is_rigid_body_model(spec->name)) {  // section 2.4: SI parameters, defaults from the table
       RigidBodyModelConfig rb;
-      auto get = [&](const char* key) { return Parser::number(v, key, default_number(*spec, key)); };
+      const ComponentSpec& model_spec = *spec;  // (clang 14 cannot capture a structured binding)
+      auto get = [&](const char* key) { return Parser::number(v, key, default_number(model_spec, key)); };
       rb.mass = get("mass");
       rb.Ixx = get("inertia.xx");
       rb.Iyy = spec->find("inertia.yy") ? get("inertia.yy") : rb.Ixx;  // symmetric: Iyy = Ixx
@@ -631,6 +657,17 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
     if (o.sample_period > o.duration)
       P.fail(v.count("sample_period") ? v.at("sample_period") : n, "simulation.sample_period",
              "expected a number <= simulation.duration");
+    // the sampled output is held in memory: its rows are bounded
+    const double rows = std::floor(o.duration / o.sample_period) + 1;
+    if (rows > kMaxOutputRows) {
+      std::ostringstream m;
+      m << "sample_period " << o.sample_period << " s over duration " << o.duration << " s gives " << rows
+        << " output rows; the limit is " << kMaxOutputRows
+        << " rows (raise simulation.sample_period or shorten simulation.duration)";
+      const bool period_given = v.count("sample_period") != 0;
+      P.fail(period_given ? v.at("sample_period") : v.at("duration"),
+             period_given ? "simulation.sample_period" : "simulation.duration", m.str());
+    }
   }
   YAML::Emitter em;
   em << root;
@@ -667,6 +704,11 @@ std::string set_scenario_number(Scenario& s, const std::string& key, double valu
     return "not a numeric scenario key for model " + s.model.type +
            (is_rigid_body_model(s.model.type) ? std::string(" (a 6DOF model)") : std::string(" (the PVTOL)"));
   if (!std::isfinite(value)) return "sampled value is not finite";
+  if (p && p->kind == ParamKind::integer && (std::floor(value) != value || value > kMaxInteger)) {
+    std::ostringstream o;
+    o << "sampled value " << value << " of " << key << " is not an integer <= 9e15";
+    return o.str();
+  }
   if (p) {
     const bool below = p->min_exclusive ? !(value > p->min) : !(value >= p->min);
     if (below || value > p->max) {
@@ -706,6 +748,16 @@ std::string set_scenario_number(Scenario& s, const std::string& key, double valu
     if (one_of({"x", "vx", "y", "vy"})) s.initial_state.coordinates = Coordinates::centre_of_gravity;
     if (cp_key) s.initial_state.coordinates = Coordinates::control_point;
   }
+  if (key == "simulation.duration" || key == "simulation.sample_period") {  // the parse's row limit
+    const auto& o = s.simulation.options;
+    const double duration = key == "simulation.duration" ? value : o.duration;
+    const double period = key == "simulation.sample_period" ? value : o.sample_period;
+    if (std::floor(duration / period) + 1 > kMaxOutputRows) {
+      std::ostringstream m;
+      m << "sampled value " << value << " of " << key << " gives more than " << kMaxOutputRows << " output rows";
+      return m.str();
+    }
+  }
   entry->set(s, value);
   return {};
 }
@@ -722,21 +774,11 @@ Override parse_override(const std::string& argument) {
 
 Scenario load_scenario_text(const std::string& yaml, const std::string& source,
                             const std::vector<Override>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(source, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
-  }
-  return parse(root, source, overrides);
+  return parse(load_yaml_text(yaml, source), source, overrides);
 }
 
 Scenario load_scenario_file(const std::string& path, const std::vector<Override>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, 1, 1, "", "cannot open the scenario file");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return load_scenario_text(buf.str(), path, overrides);
+  return load_scenario_text(read_yaml_file(path, "scenario"), path, overrides);
 }
 
 }  // namespace vtolkit::app

@@ -253,7 +253,7 @@ def sampled(tmp_path_factory):
         assert r.returncode == 0, r.stderr
         header, rows = read_rows(d / "runs.csv")
         out[reading] = dict(dir=d, header=header, rows=rows,
-                            cols={k: column(rows, k) for k in header if k not in ("controller", "status")},
+                            cols={k: column(rows, k) for k in header if k not in ("controller", "status", "message")},
                             status=np.array([r["status"] for r in rows]))
     return out
 
