@@ -14,3 +14,9 @@ add_test(NAME cli_tests
   COMMAND ${VTOLKIT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>")
+
+# The firmware API's input checks (SampledController / SampledCascade6::update): a small
+# executable of its own, so it builds in seconds (header-only core, no app library).
+add_executable(vtolkit_firmware_tests firmware/firmware_input_test.cpp)
+target_link_libraries(vtolkit_firmware_tests PRIVATE vtolkit_core GTest::gtest_main vtolkit_warnings)
+gtest_discover_tests(vtolkit_firmware_tests DISCOVERY_TIMEOUT 60)
