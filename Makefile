@@ -2,7 +2,7 @@
 PY := /usr/bin/python3
 JOBS ?= 2
 
-.PHONY: all deps build demo test test-sanitize bench format clean
+.PHONY: all deps build demo test test-sanitize fuzz bench format clean
 
 all: build
 
@@ -23,6 +23,11 @@ test-sanitize: deps
 	cmake --preset sanitize >/dev/null
 	cmake --build --preset sanitize -j $(JOBS)
 	ctest --preset sanitize
+
+# libFuzzer harnesses of the parsers (fuzz/), FUZZ_SECONDS per harness; `make test` runs 8 s each.
+FUZZ_SECONDS ?= 300
+fuzz: deps
+	JOBS=$(JOBS) ./fuzz/run.sh $(FUZZ_SECONDS) build/fuzz
 
 bench: build
 	./build/release/bench/vtolkit_bench --benchmark_min_time=0.2

@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   librandom123-dev libtbb-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-yaml
+  clang libfuzzer-14-dev  # fuzz/ (libFuzzer of Debian's clang 14)
 )
 
 missing=()

@@ -20,8 +20,8 @@ namespace {
 constexpr const char* kOverrideSource = "<command line --set>";
 /// Largest value of an integer key (below 2^53, so exact as a double and as std::size_t).
 constexpr double kMaxInteger = 9.0e15;
-/// Most output samples of one run (rows of the CSV; with the widest run, 33 columns, that is
-/// 264 MB of doubles held in memory).
+/// Most output samples of one run (rows of the CSV, held in memory until written: a 6DOF run has
+/// 32 columns, a few more with model.aero; 1e6 rows of 40 columns are 320 MB of doubles).
 constexpr double kMaxOutputRows = 1.0e6;
 
 /// A flattened scalar entry: dotted key, node, and whether it came from --set.

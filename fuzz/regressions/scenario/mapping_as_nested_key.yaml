@@ -1,0 +1,3 @@
+model:
+  type: pvtol
+  {x: 1}: 2

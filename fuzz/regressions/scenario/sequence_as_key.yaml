@@ -1,0 +1,4 @@
+? [a, b]
+: 1
+model:
+  type: pvtol
