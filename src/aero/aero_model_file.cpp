@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.hpp"
 #include "scenario/config_error.hpp"
+#include "scenario/yaml_input.hpp"
 
 namespace vtolkit::app {
 namespace {
@@ -120,9 +121,9 @@ void write_rbf_model(std::ostream& out, const AppRbfNetwork& n, const RbfModelPr
 AppRbfNetwork load_rbf_model_text(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(source, e.mark.line + 1, e.mark.column + 1, "", "invalid YAML: " + e.msg);
+    root = load_yaml_text(text, source);  // duplicate keys, aliases, size: scenario/yaml_input.hpp
+  } catch (const ConfigError& e) {
+    throw ConfigError(e.file(), e.line(), e.column(), e.key(), "invalid YAML: " + e.message());
   }
   if (!root.IsMap()) fail(source, root, "", "expected a mapping (an aero model file)");
   static const char* known[] = {"type", "basis", "re_scale", "re_range", "centres", "pad", "width", "weights", "fit"};

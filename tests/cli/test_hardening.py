@@ -425,3 +425,26 @@ def test_a_sampled_sample_period_beyond_the_row_limit_is_an_invalid_run(tmp_path
     rows = (tmp_path / "o" / "runs.csv").read_text().splitlines()[1:]
     assert [row.split(",")[-1].startswith("sampled value 1e-09 of simulation.sample_period gives more than")
             for row in rows] == [True, True, False, False, True, True]
+
+
+def test_an_aero_model_file_with_a_duplicate_key_is_refused_at_it(tmp_path):
+    import math
+    rows = ["Re,alpha,CN"] + [f"{10 ** (3 + i / 4):.6g},{a / 10:.3f},{math.sin(a / 10) ** 2:.6f}"
+                              for i in range(12) for a in range(15)]
+    d = write(tmp_path / "d.csv", "\n".join(rows) + "\n")
+    model = tmp_path / "m.yaml"
+    assert run_cli("aero", "fit", d, "--centres", "4x4", "-o", model).returncode == 0
+    text = model.read_text()
+    assert text.count("\ntype: rbf\n") == 1
+    text = text.replace("\ntype: rbf\n", "\ntype: rbf\ntype: rbf\n", 1)
+    model.write_text(text)
+    line = text.splitlines().index("type: rbf") + 2  # the second one
+    s = write(tmp_path / "s.yaml", """\
+model:
+  type: symmetric-vtol
+  aero: {type: rbf, file: m.yaml, wind: {x: 3, y: 0, z: 0}}
+controller: {type: feedback-linearisation}
+initial_state: {x: 0}
+simulation: {duration: 0.1, sample_period: 0.1}
+""")
+    located(run_cli("run", s), model, line, 1, "type", ("invalid YAML", "duplicate key"))
