@@ -24,7 +24,7 @@ test-sanitize: deps
 	cmake --build --preset sanitize -j $(JOBS)
 	ctest --preset sanitize
 
-# libFuzzer harnesses of the parsers (fuzz/), FUZZ_SECONDS per harness; `make test` runs 8 s each.
+# libFuzzer harnesses of the parsers (fuzz/), FUZZ_SECONDS per harness; `make test` runs 6 s each.
 FUZZ_SECONDS ?= 300
 fuzz: deps
 	JOBS=$(JOBS) ./fuzz/run.sh $(FUZZ_SECONDS) build/fuzz

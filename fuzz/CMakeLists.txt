@@ -11,9 +11,9 @@ endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo)
-endif()
+# -O1 with line tables: the usual fuzzing build (fast to compile, symbolised reports); no build
+# type, so CMake adds nothing else.
+set(CMAKE_CXX_FLAGS "${CMAKE_CXX_FLAGS} -O1 -gline-tables-only")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

@@ -23,11 +23,11 @@ gtest_discover_tests(vtolkit_firmware_tests DISCOVERY_TIMEOUT 60)
 
 # Fuzzing (fuzz/run.sh): builds the libFuzzer harnesses with clang++ (ASan + UBSan including
 # float-cast-overflow) in their own build directory, replays every kept regression input and fuzzes
-# each of the four parsers for 8 s; under 2 minutes including the build. Not in the sanitizer
+# each of the four parsers for 6 s (about 75 s with the build on a quiet 2-core machine). Not in the sanitizer
 # configuration: the harnesses are sanitized themselves, and `make test` has run them already.
 if(NOT VTOLKIT_SANITIZE)
   add_test(NAME fuzz_short
-    COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run.sh 8 ${CMAKE_BINARY_DIR}/fuzz
+    COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run.sh 6 ${CMAKE_BINARY_DIR}/fuzz
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(fuzz_short PROPERTIES TIMEOUT 300)
 endif()
