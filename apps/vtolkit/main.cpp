@@ -33,9 +33,9 @@
 
 namespace {
 
-/// Set by SIGINT/SIGTERM. The handler is installed first thing in main, so that a signal that
-/// arrives while a campaign is still loading stops it cleanly instead of killing the process
-/// half-way through creating its directory.
+/// Set by SIGINT/SIGTERM. The handler is installed during static initialisation (and again first
+/// thing in main), so that a signal that arrives while a campaign is still loading stops it
+/// cleanly instead of killing the process half-way through creating its directory.
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
