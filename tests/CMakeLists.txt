@@ -36,3 +36,19 @@ add_test(NAME firmware_tests
   COMMAND ${VTOLKIT_PYTHON} ${PROJECT_SOURCE_DIR}/firmware/fwcheck.py test
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(firmware_tests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RESOURCE_LOCK vtolkit_firmware)
+# The firmware API's input checks (SampledController / SampledCascade6::update): a small
+# executable of its own, so it builds in seconds (header-only core, no app library).
+add_executable(vtolkit_firmware_tests firmware/firmware_input_test.cpp)
+target_link_libraries(vtolkit_firmware_tests PRIVATE vtolkit_core GTest::gtest_main vtolkit_warnings)
+gtest_discover_tests(vtolkit_firmware_tests DISCOVERY_TIMEOUT 60)
+
+# Fuzzing (fuzz/run.sh): builds the libFuzzer harnesses with clang++ (ASan + UBSan including
+# float-cast-overflow) in their own build directory, replays every kept regression input and fuzzes
+# each of the four parsers for 6 s (about 75 s with the build on a quiet 2-core machine). Not in the sanitizer
+# configuration: the harnesses are sanitized themselves, and `make test` has run them already.
+if(NOT VTOLKIT_SANITIZE)
+  add_test(NAME fuzz_short
+    COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run.sh 6 ${CMAKE_BINARY_DIR}/fuzz
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(fuzz_short PROPERTIES TIMEOUT 300)
+endif()

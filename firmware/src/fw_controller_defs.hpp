@@ -92,7 +92,7 @@ inline RigidBodyState<float> rigid_body_state(const float* s) noexcept {
 template <class Sampled>
 bool pvtol_update(Sampled& k, const float* s, float dt, float* out) noexcept {
   typename Sampled::Output o;
-  const bool ok = k.update(pvtol_state(s), dt, o);
+  const bool ok = static_cast<bool>(k.update(pvtol_state(s), dt, o));
   out[0] = o.u1;
   out[1] = o.u2;
   out[2] = 0.0f;
@@ -103,7 +103,7 @@ bool pvtol_update(Sampled& k, const float* s, float dt, float* out) noexcept {
 template <class Sampled>
 bool cascade6_update(Sampled& k, const float* s, float dt, float* out) noexcept {
   typename Sampled::Output o;
-  const bool ok = k.update(rigid_body_state(s), dt, o);
+  const bool ok = static_cast<bool>(k.update(rigid_body_state(s), dt, o));
   out[0] = o.input.thrust;
   out[1] = o.input.torque.x();
   out[2] = o.input.torque.y();
