@@ -2,7 +2,7 @@
 PY := /usr/bin/python3
 JOBS ?= 2
 
-.PHONY: all deps build demo test test-sanitize bench format clean
+.PHONY: all deps build demo test test-sanitize fuzz bench format clean firmware firmware-report
 
 all: build
 
@@ -24,6 +24,11 @@ test-sanitize: deps
 	cmake --build --preset sanitize -j $(JOBS)
 	ctest --preset sanitize
 
+# libFuzzer harnesses of the parsers (fuzz/), FUZZ_SECONDS per harness; `make test` runs 6 s each.
+FUZZ_SECONDS ?= 300
+fuzz: deps
+	JOBS=$(JOBS) ./fuzz/run.sh $(FUZZ_SECONDS) build/fuzz
+
 bench: build
 	./build/release/bench/vtolkit_bench --benchmark_min_time=0.2
 
@@ -32,3 +37,10 @@ format:
 
 clean:
 	rm -rf build out
+
+# Firmware (docs/firmware.md): the Cortex-M4F build and its QEMU checks; the budget table.
+firmware: deps
+	$(PY) firmware/fwcheck.py test
+
+firmware-report: deps
+	$(PY) firmware/fwcheck.py report

@@ -9,8 +9,46 @@ target_compile_definitions(vtolkit_tests PRIVATE
   VTOLKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(vtolkit_tests DISCOVERY_TIMEOUT 60)
 
+# The public headers alone: a translation unit that sees only include/ (vtolkit::core), e.g. the
+# AutoDiffScalar support vtolkit/math/autodiff.hpp.
+add_executable(vtolkit_public_header_tests public_headers/autodiff_header_test.cpp)
+target_link_libraries(vtolkit_public_header_tests PRIVATE vtolkit::core GTest::gtest_main vtolkit_warnings)
+gtest_discover_tests(vtolkit_public_header_tests DISCOVERY_TIMEOUT 60)
+
 # Command-line tests: the real binary, its exit codes, messages and files.
 add_test(NAME cli_tests
   COMMAND ${VTOLKIT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>")
+
+# The installed package: install into a temporary prefix, build tests/package/consumer against it
+# with find_package(vtolkit), and run the installed CLI with the source tree out of reach.
+add_test(NAME package_tests
+  COMMAND ${VTOLKIT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/package
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties(package_tests PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>;VTOLKIT_BUILD_DIR=${PROJECT_BINARY_DIR};VTOLKIT_CMAKE=${CMAKE_COMMAND};VTOLKIT_GENERATOR=${CMAKE_GENERATOR};VTOLKIT_CXX=${CMAKE_CXX_COMPILER};PYTHONDONTWRITEBYTECODE=1")
+# Firmware: the float controllers built for a Cortex-M4F, run under QEMU (mps2-an386), checked
+# against the host build and flown processor-in-the-loop (firmware/fwcheck.py, docs/firmware.md).
+# Its own CMake projects and build dirs (build/firmware, build/firmware-host); skipped (exit 77)
+# only when the cross toolchain or QEMU is absent.
+add_test(NAME firmware_tests
+  COMMAND ${VTOLKIT_PYTHON} ${PROJECT_SOURCE_DIR}/firmware/fwcheck.py test
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(firmware_tests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RESOURCE_LOCK vtolkit_firmware)
+# The firmware API's input checks (SampledController / SampledCascade6::update): a small
+# executable of its own, so it builds in seconds (header-only core, no app library).
+add_executable(vtolkit_firmware_tests firmware/firmware_input_test.cpp)
+target_link_libraries(vtolkit_firmware_tests PRIVATE vtolkit_core GTest::gtest_main vtolkit_warnings)
+gtest_discover_tests(vtolkit_firmware_tests DISCOVERY_TIMEOUT 60)
+
+# Fuzzing (fuzz/run.sh): builds the libFuzzer harnesses with clang++ (ASan + UBSan including
+# float-cast-overflow) in their own build directory, replays every kept regression input and fuzzes
+# each of the four parsers for 6 s (about 75 s with the build on a quiet 2-core machine). Not in the sanitizer
+# configuration: the harnesses are sanitized themselves, and `make test` has run them already.
+if(NOT VTOLKIT_SANITIZE)
+  add_test(NAME fuzz_short
+    COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run.sh 6 ${CMAKE_BINARY_DIR}/fuzz
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(fuzz_short PROPERTIES TIMEOUT 300)
+endif()

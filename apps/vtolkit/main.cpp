@@ -6,6 +6,7 @@
 //   vtolkit aero fit DATA.csv [--centres NxM] [--ridge R] [-o model.yaml] (apps/vtolkit/aero_command.cpp)
 // Exit status: 0 success; 2 bad input (file:line:col: key: message on stderr, nothing written);
 // 3 the simulation ended early (diverged, singular or max_steps: outputs hold the run up to then);
+// 4 an output could not be written (a full disk, a file-size limit: the message says which file);
 // 130 a campaign was interrupted (SIGINT/SIGTERM): finished rows are kept, --resume continues.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -15,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,19 +24,48 @@
 #include "aero_command.hpp"
 #include "campaign/campaign.hpp"
 #include "io/atomic_file.hpp"
+#include "io/io_error.hpp"
+#include "io/output_paths.hpp"
 #include "io/run_output.hpp"
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
-#include "registry/vtol6_registry.hpp"
 #include "reproduce/reproduce.hpp"
 
 namespace {
 
+/// Set by SIGINT/SIGTERM. The handler is installed during static initialisation (and again first
+/// thing in main), so that a signal that arrives while a campaign is still loading stops it
+/// cleanly instead of killing the process half-way through creating its directory.
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+/// Installs them during static initialisation, before main and the libraries' initialisers that
+/// follow it; main installs them again (idempotent) in case the order put this one late.
+const struct StopHandlersAtStartup {
+  StopHandlersAtStartup() { install_stop_handlers(); }
+} g_stop_handlers_at_startup;
+
+void restore_default_signals() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
 using namespace vtolkit;
 using namespace vtolkit::app;
 
+constexpr const char* kCommandLine = "<command line>";
 constexpr int kExitBadInput = 2;
 constexpr int kExitRunFailed = 3;
+constexpr int kExitIoError = 4;
+constexpr int kExitInterrupted = 130;
 
 std::string fmt(double v, int prec = 4) {
   char b[64];
@@ -42,36 +73,22 @@ std::string fmt(double v, int prec = 4) {
   return b;
 }
 
-/// The summary's names for the metrics, which differ by model (run_scenario's metric conventions:
-/// registry.hpp, vtol6_registry.hpp, cascade6_registry.hpp).
-struct SummaryLabels {
-  const char *u1_cost, *u2_cost, *u1, *u2, *turns;  ///< turns: null for 6DOF (final tilt instead)
-};
-
-SummaryLabels summary_labels(const Scenario& s) {
-  if (is_rigid_body_model(s.model.type)) {
-    if (s.controller.type == "cascade")  // u1 = Tz/m, u2 = lateral angular acceleration
-      return {"int(|Tz|/m-g)dt", "int|u2|dt (u2 = |(l Ty, l Tx)|/Ixx)", "Tz/m", "|u2|", nullptr};
-    return {"int(|Tz|/m-g)dt", "int|tau|dt", "Tz [N]", "|tau|", nullptr};  // u1 = Tz, u2 = |tau|
-  }
-  return {"int(|u1|-g)dt", "int|u2|dt", "u1", "|u2|", "roll turns"};
-}
-
+/// The run summary: the status, then every metric of the plant with its unit (the plant defines
+/// them, so two controllers on one plant print the same quantities).
 void print_summary(const Scenario& s, const RunResult& r, std::ostream& out) {
-  const auto& m = r.metrics;
-  const SummaryLabels l = summary_labels(s);
   out << (s.name.empty() ? s.source : s.name) << ": status " << to_string(r.report.status)
       << " at t = " << fmt(r.report.t_end) << " s (" << r.report.steps << " steps, "
       << r.report.rhs_evaluations << " rhs evaluations, " << r.report.events << " events)\n";
-  out << "  int|mu|dt " << fmt(m.cost_mu) << "   " << l.u1_cost << " " << fmt(m.cost_u1)
-      << "   " << l.u2_cost << " " << fmt(m.cost_u2) << "   total " << fmt(m.cost_total) << "\n";
-  out << "  peak |mu| " << fmt(m.peak_mu) << "   " << l.u1 << "(0) " << fmt(m.initial_u1) << "   " << l.u1
-      << " in [" << fmt(m.min_u1) << ", " << fmt(m.peak_u1) << "]   max" << l.u2 << " " << fmt(m.peak_abs_u2)
-      << "   settle(|mu|<" << fmt(m.settle_tolerance) << ") "
-      << (m.settle_time ? fmt(*m.settle_time) + " s" : std::string("not settled"))
-      << (l.turns ? std::string("   ") + l.turns + " " + fmt(m.turns, 3)
-                  : std::string("   final tilt ") + fmt(m.final_theta, 3) + " rad")
-      << "\n";
+  if (!r.plant) return;
+  std::string costs, others;
+  for (const MetricSpec& m : r.plant->metrics) {
+    const std::optional<double> v = m.value(r.metrics);
+    std::string item = m.name + " " + (v ? fmt(*v) : std::string("-")) + " [" + m.unit + "]";
+    if (m.name == "settle_time" && !v) item = "settle_time not settled (|mu| < " + fmt(r.metrics.settle_tolerance) + ")";
+    std::string& line = m.name.rfind("cost_", 0) == 0 ? costs : others;
+    line += (line.empty() ? "  " : "   ") + item;
+  }
+  out << costs << "\n" << others << "\n";
 }
 
 /// An output target that cannot be written is bad input. Checked for every target before anything
@@ -94,6 +111,13 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
   const Scenario s = load_scenario_file(file, overrides);
   for (const std::string* out : {&csv, &summary})
     if (!out->empty()) check_output_target(*out);
+  // an output that names the scenario (or the other output) would replace it
+  if (!csv.empty() && same_file(csv, file))
+    throw ConfigError(kCommandLine, 1, 1, "-o", csv + " is the scenario file; choose another output");
+  if (!summary.empty() && same_file(summary, file))
+    throw ConfigError(kCommandLine, 1, 1, "--summary", summary + " is the scenario file; choose another output");
+  if (!csv.empty() && !summary.empty() && same_file(csv, summary))
+    throw ConfigError(kCommandLine, 1, 1, "--summary", summary + " is also the -o file; choose two outputs");
   const RunResult r = run_scenario(s, !csv.empty());
   if (!csv.empty()) write_file_atomically(csv, [&](std::ostream& o) { write_csv(o, r.series); });
   if (!summary.empty())
@@ -108,9 +132,6 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
   return 0;
 }
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
-
 int cmd_mc(const std::string& file, const std::vector<std::string>& sets, std::string out_dir,
            unsigned threads, bool resume) {
   std::vector<Override> overrides;
@@ -123,16 +144,17 @@ int cmd_mc(const std::string& file, const std::vector<std::string>& sets, std::s
   o.resume = resume;
   o.progress = isatty(STDERR_FILENO) != 0;
   o.stop = &g_stop;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  if (g_stop.load()) {  // interrupted while loading: nothing was written
+    std::cerr << file << ": interrupted before the campaign started; nothing written\n";
+    return kExitInterrupted;
+  }
   const CampaignOutcome r = run_campaign(spec, o);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  restore_default_signals();
   if (!r.complete) {
     std::cerr << file << ": interrupted after " << r.runs_done << " of " << spec.runs
               << " runs; rows so far are in " << out_dir
               << "/runs.csv.partial; continue with --resume\n";
-    return 130;
+    return kExitInterrupted;
   }
   std::cout << spec.name << ": " << spec.runs << " runs x " << spec.controllers.size()
             << " controllers";
@@ -158,8 +180,27 @@ int cmd_reproduce(const std::string& name, const std::string& out_dir, bool plot
   return 0;
 }
 
+/// A default scenario of a controller on a plant (for the column lists of `vtolkit list`).
+std::optional<Scenario> default_scenario(const std::string& plant, const std::string& controller,
+                                         const std::string& extra) {
+  for (const char* model_extra : {"", ", epsilon: 0.1"}) {
+    try {
+      return load_scenario_text("model: {type: " + plant + model_extra + "}\ncontroller: {type: " + controller + extra +
+                                    "}\ninitial_state: {}\nsimulation: {duration: 1}\n",
+                                "<list>");
+    } catch (const std::exception&) {
+    }
+  }
+  return std::nullopt;
+}
+
+void print_columns(const std::vector<std::string>& cols) {
+  std::cout << "  ";
+  for (std::size_t i = 0; i < cols.size(); ++i) std::cout << (i ? "," : "") << cols[i];
+  std::cout << "\n";
+}
+
 int cmd_list() {
-  std::string section;
   for (const auto& c : component_specs()) {
     if (c.section == "scenario") {
       std::cout << "Scenario files are YAML with the sections below (vtolkit run FILE).\n";
@@ -185,33 +226,43 @@ int cmd_list() {
       std::cout << (p.units.empty() ? "" : "[" + p.units + "] ") << p.meaning;
       if (p.kind == ParamKind::choice) {
         std::cout << " {";
-        for (std::size_t i = 0; i < p.choices.size(); ++i)
-          std::cout << (i ? " | " : "") << p.choices[i];
+        for (std::size_t i = 0; i < p.choices.size(); ++i) std::cout << (i ? " | " : "") << p.choices[i];
         std::cout << "}";
+      }
+      if (!p.plants.empty()) {
+        std::cout << " (model.type ";
+        for (std::size_t i = 0; i < p.plants.size(); ++i) std::cout << (i ? " | " : "") << p.plants[i];
+        std::cout << " only)";
       }
       std::cout << "\n";
     }
+    if (c.section == "model") {  // the plant's metrics and columns (the same for every controller)
+      const PlantEntry& plant = plant_entry(c.name);
+      std::cout << "  metrics (every controller on this model is measured by these):\n";
+      for (const auto& m : plant.metrics) std::cout << "  - " << m.name << " [" << m.unit << "]: " << m.definition << "\n";
+      std::cout << "  CSV columns of every run on it (then the controller's diagnostics";
+      if (is_rigid_body_model(c.name)) std::cout << ", then the drag columns with model.aero";
+      std::cout << "):\n";
+      print_columns(plant.state_columns);
+    }
+    if (c.section == "controller") {  // the controller's own columns, per plant
+      for (const auto& plant : c.models) {
+        const std::string extra = c.name == "cascade" ? ", virtual_control: dynamic" : "";
+        if (const auto s = default_scenario(plant, c.name, extra)) {
+          std::cout << "  diagnostic columns on " << plant << (extra.empty() ? "" : " (with virtual_control: dynamic)")
+                    << ":\n";
+          print_columns(controller_entry(*s).diagnostic_columns(*s));
+        }
+      }
+    }
   }
-  ControllerConfig dyn;
-  dyn.virtual_control = "dynamic";
-  std::cout << "\nCSV columns of a PVTOL run (the last six only with a saturated/dynamic virtual "
-               "control):\n  ";
-  const auto cols = pvtol_columns(dyn);
-  for (std::size_t i = 0; i < cols.size(); ++i) std::cout << (i ? "," : "") << cols[i];
-  std::cout << "\n\nCSV columns of a PVTOL feedback-linearisation run:\n  ";
-  const auto fl = pvtol_feedback_columns();
-  for (std::size_t i = 0; i < fl.size(); ++i) std::cout << (i ? "," : "") << fl[i];
-  std::cout << "\n\nCSV columns of a 6DOF run (vtol6, symmetric-vtol; SI units: m, m/s, rad, rad/s, N, "
-               "N m; T_x, T_y = E tau; T_z_bar = Tz - m c (wx^2 + wy^2)):\n  ";
-  const auto v6 = vtol6_columns();
-  for (std::size_t i = 0; i < v6.size(); ++i) std::cout << (i ? "," : "") << v6[i];
-  std::cout << "\n";
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  install_stop_handlers();
   CLI::App app{"vtolkit: Lyapunov-based cascade control of VTOL aircraft (Wood, 2007)"};
   app.require_subcommand(1);
 
@@ -261,6 +312,10 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  if (!mc->parsed()) {  // only campaigns stop gracefully; everything else ends at the signal
+    restore_default_signals();
+    if (g_stop.load()) return kExitInterrupted;
+  }
   try {
     if (run->parsed()) return cmd_run(file, sets, csv, summary, quiet);
     if (list->parsed()) return cmd_list();
@@ -270,6 +325,12 @@ int main(int argc, char** argv) {
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
+  } catch (const IoError& e) {
+    std::cerr << "vtolkit: " << e.what() << "\n";
+    return kExitIoError;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "vtolkit: " << e.what() << "\n";
+    return kExitIoError;
   } catch (const std::exception& e) {
     std::cerr << "vtolkit: " << e.what() << "\n";
     return kExitBadInput;

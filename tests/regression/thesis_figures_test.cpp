@@ -118,7 +118,7 @@ double bisect(const std::function<double(double)>& f, double lo, double hi) {
 // ================================================================================================
 
 // [hand] (3.19)/(3.23): the conventional law demands u1(0) = k1 = 2 (the prose of §3.3.5.2 says
-// 1; NOTES.md: follow the equations). (3.62): the modified non-negative law gives
+// 1; docs/thesis-errata.md#fig3.6-u1: follow the equations). (3.62): the modified non-negative law gives
 // max(0, k1 cos zeta1) = max(0, 2 cos pi) = 0, "as used by the modified controller".
 // u2(0) for both [hand]: with omega = 0 and k2' = 0 (below), u2 = k2'' - d1 pi. Conventional:
 // u1 = 2, sigma' = (-2 sin pi, 2 cos pi - 1) = (0, -3), X' = -2 sigma_x' = 0, so X = X' = 0 and
@@ -221,7 +221,7 @@ TEST(ThesisFig3_6, ConventionalLawStaysWithinTheFigureAxes) {
   const FigureRun f = run_figure("fig3_6", {kConventional});
   measured("Fig 3.6 conventional peak |mu|", f.m().peak_mu, 30);
   measured("Fig 3.6 conventional peak u1", f.m().peak_u1, 60);
-  measured("Fig 3.6 conventional peak |psi|", f.m().peak_psi, 80);
+  measured("Fig 3.6 conventional peak |psi|", f.max("psi_norm"), 80);
   EXPECT_GT(f.m().peak_mu, 20.0);
   EXPECT_LE(f.m().peak_mu, 30.0);
   EXPECT_GE(f.min("lambda_x"), -20.0);
@@ -233,7 +233,7 @@ TEST(ThesisFig3_6, ConventionalLawStaysWithinTheFigureAxes) {
   EXPECT_LE(f.m().peak_abs_u2, 40.0);
   EXPECT_GE(f.min("zeta1"), 0.0);
   EXPECT_LE(f.max("zeta1"), 4.0);
-  EXPECT_LE(f.m().peak_psi, 80.0);
+  EXPECT_LE(f.max("psi_norm"), 80.0);
 }
 
 // [text] §3.3.5.2: "the modified controller achieves this significantly faster, and with
@@ -245,13 +245,13 @@ TEST(ThesisFig3_6, ModifiedLawIsFasterAndUsesFarLessThrust) {
   const FigureRun conv = run_figure("fig3_6", {kConventional});
   const FigureRun mod = run_figure("fig3_6");
   measured("Fig 3.6 peak |mu| modified / conventional", mod.m().peak_mu / conv.m().peak_mu, 0.25);
-  measured("Fig 3.6 int|mu| modified / conventional", mod.m().cost_mu / conv.m().cost_mu, 0.5);
+  measured("Fig 3.6 int|mu| modified / conventional", mod.m().costs[0] / conv.m().costs[0], 0.5);
   measured("Fig 3.6 peak u1 modified / conventional", mod.m().peak_u1 / conv.m().peak_u1, 0.2);
-  measured("Fig 3.6 int(|u1|-g) modified / conventional", mod.m().cost_u1 / conv.m().cost_u1, 0.1);
+  measured("Fig 3.6 int(|u1|-g) modified / conventional", mod.m().costs[1] / conv.m().costs[1], 0.1);
   EXPECT_LT(mod.m().peak_mu, 0.25 * conv.m().peak_mu);
-  EXPECT_LT(mod.m().cost_mu, 0.5 * conv.m().cost_mu);
+  EXPECT_LT(mod.m().costs[0], 0.5 * conv.m().costs[0]);
   EXPECT_LT(mod.m().peak_u1, 0.2 * conv.m().peak_u1);
-  EXPECT_LT(mod.m().cost_u1, 0.1 * conv.m().cost_u1);
+  EXPECT_LT(mod.m().costs[1], 0.1 * conv.m().costs[1]);
   EXPECT_GE(mod.min("lambda_x"), -20.0);
   EXPECT_LE(mod.max("lambda_x"), 5.0);
   EXPECT_GE(mod.min("lambda_y"), -10.0);
@@ -259,7 +259,7 @@ TEST(ThesisFig3_6, ModifiedLawIsFasterAndUsesFarLessThrust) {
   EXPECT_GE(mod.m().min_u1, 0.0);  // (3.62): never negative
   EXPECT_GE(mod.min("zeta1"), 0.0);
   EXPECT_LE(mod.max("zeta1"), 4.0);
-  EXPECT_LE(mod.m().peak_psi, 80.0);
+  EXPECT_LE(mod.max("psi_norm"), 80.0);
 }
 
 // [text] §3.3.5.2: "Figure 3.6 (e) exhibits a sharp spike in the modified controller's roll
@@ -322,7 +322,7 @@ TEST(ThesisFig3_6, RollTurnsAndSettlingTimes) {
 // ================================================================================================
 // The roll-error subsystem of (3.38)/(3.51): zeta1'' = -d1 zeta1 - d2 zeta1' holds exactly along
 // the closed loop for every thrust law, provided k2' and k2'' use the thrust actually applied
-// (NOTES.md). So zeta1(t) = (z0 + (zd0 + z0) t) e^{-t} on the whole run, with z0 = theta(0) - k2(0)
+// (docs/thesis-errata.md#3.32). So zeta1(t) = (z0 + (zd0 + z0) t) e^{-t} on the whole run, with z0 = theta(0) - k2(0)
 // and zd0 = omega(0) - k2'(0) worked out by hand below.
 // ================================================================================================
 struct RollErrorCase {
@@ -421,7 +421,7 @@ TEST(ThesisFig3_4, LawsNearlyCoincideWithinTheFigureAxes) {
     dx = std::max(dx, std::abs(conv.at(i, "lambda_x") - mod.at(i, "lambda_x")));
     dy = std::max(dy, std::abs(conv.at(i, "lambda_y") - mod.at(i, "lambda_y")));
   }
-  const double rel = std::abs(mod.m().cost_mu - conv.m().cost_mu) / conv.m().cost_mu;
+  const double rel = std::abs(mod.m().costs[0] - conv.m().costs[0]) / conv.m().costs[0];
   measured("Fig 3.4 max |lambda_x conv - mod|", dx, 0.15);
   measured("Fig 3.4 max |lambda_y conv - mod|", dy, 0.15);
   measured("Fig 3.4 int|mu| relative difference", rel, 0.05);
@@ -440,7 +440,7 @@ TEST(ThesisFig3_4, LawsNearlyCoincideWithinTheFigureAxes) {
     EXPECT_LE(f->max("u2"), 2.0);
     EXPECT_GE(f->min("zeta1"), -0.6);
     EXPECT_LE(f->max("zeta1"), 0.2);
-    EXPECT_LE(f->m().peak_psi, 1.2);
+    EXPECT_LE(f->max("psi_norm"), 1.2);
   }
 }
 
@@ -498,8 +498,8 @@ TEST(ThesisFig3_5, InitialThrustAndRollControl) {
 TEST(ThesisFig3_5, ModifiedLawConvergesFasterWithinTheFigureAxes) {
   const FigureRun conv = run_figure("fig3_5", {kConventional});
   const FigureRun mod = run_figure("fig3_5");
-  measured("Fig 3.5 int|mu| modified / conventional", mod.m().cost_mu / conv.m().cost_mu, 0.8);
-  EXPECT_LT(mod.m().cost_mu, 0.8 * conv.m().cost_mu);
+  measured("Fig 3.5 int|mu| modified / conventional", mod.m().costs[0] / conv.m().costs[0], 0.8);
+  EXPECT_LT(mod.m().costs[0], 0.8 * conv.m().costs[0]);
   ASSERT_TRUE(conv.m().settle_time && mod.m().settle_time);
   EXPECT_NEAR(*conv.m().settle_time, 8.630196, 1e-4);
   EXPECT_NEAR(*mod.m().settle_time, 6.414629, 1e-4);
@@ -521,7 +521,7 @@ TEST(ThesisFig3_5, ModifiedLawConvergesFasterWithinTheFigureAxes) {
     EXPECT_LE(f->m().peak_abs_u2, 2.0);
     EXPECT_GE(f->min("zeta1"), -2.0);
     EXPECT_LE(f->max("zeta1"), 0.5);
-    EXPECT_LE(f->m().peak_psi, 1.5);
+    EXPECT_LE(f->max("psi_norm"), 1.5);
   }
 }
 
@@ -563,7 +563,7 @@ TEST(ThesisFig3_8, RatioOneIsTheModifiedLaw) {
     for (std::size_t i = 0; i < w.rows(); ++i) d = std::max(d, std::abs(w.at(i, c) - m.at(i, c)));
   measured("Fig 3.8 ratio 1 vs modified law: max state/input difference", d, 1e-8);
   EXPECT_LT(d, 1e-8);
-  EXPECT_NEAR(w.m().cost_mu, m.m().cost_mu, 1e-8 * m.m().cost_mu);
+  EXPECT_NEAR(w.m().costs[0], m.m().costs[0], 1e-8 * m.m().costs[0]);
 }
 
 // [text] §3.4.2: "as the value of wx^2/wy^2 is increased, the vertical dynamics become more
@@ -576,7 +576,7 @@ TEST(ThesisFig3_8, RatioOneIsTheModifiedLaw) {
 //   value) peak u1:                         1.012 (0)  < 1.055 (1)  < 2.290 (16)
 // [axis] Fig. 3.8: lambda_x 0..1.2 (a), lambda_y -0.5..0.5 (b), u1 0..4 (c), u2 -8..12 (d), and
 // the phase plot (e) lambda_x -0.2..1.2, lambda_y -0.4..0.4. The third ratio is lost from the
-// legend (NOTES.md); 16 reaches the u2 axis as the figure's third curve does, 2 would not.
+// legend (docs/thesis-errata.md#fig3.8); 16 reaches the u2 axis as the figure's third curve does, 2 would not.
 // The thrust of the weighted law may dip below 0 (measured min -0.026 at ratio 16): (c) starts at
 // 0, so the bound on u1 from below is -0.05.
 TEST(ThesisFig3_8, LargerRatiosPerturbTheVerticalMoreAndUseLargerControls) {
@@ -606,7 +606,7 @@ TEST(ThesisFig3_8, LargerRatiosPerturbTheVerticalMoreAndUseLargerControls) {
   EXPECT_GT(r16.m().peak_abs_u2, 5 * r1.m().peak_abs_u2);
   EXPECT_GT(r16.m().peak_u1, r1.m().peak_u1);
   EXPECT_GT(r1.m().peak_u1, r0.m().peak_u1);
-  EXPECT_GT(r16.m().cost_u2, 5 * r1.m().cost_u2);
+  EXPECT_GT(r16.m().costs[2], 5 * r1.m().costs[2]);
   for (const FigureRun* f : {&r0, &r1, &r16}) {
     EXPECT_GE(f->min("lambda_x"), 0.0);
     EXPECT_LE(f->max("lambda_x"), 1.2);
@@ -665,20 +665,20 @@ TEST(ThesisFigures, CostsDoNotDependOnTheSamplePeriod) {
     }
     double worst = 0;
     for (std::size_t i = 1; i < m.size(); ++i) {
-      worst = std::max({worst, std::abs(m[i].cost_mu - m[0].cost_mu) / std::abs(m[0].cost_mu),
-                        std::abs(m[i].cost_u1 - m[0].cost_u1) / (1 + std::abs(m[0].cost_u1)),
-                        std::abs(m[i].cost_u2 - m[0].cost_u2) / std::abs(m[0].cost_u2)});
-      EXPECT_NEAR(m[i].cost_mu, m[0].cost_mu, 1e-12 * std::abs(m[0].cost_mu));
-      EXPECT_NEAR(m[i].cost_u1, m[0].cost_u1, 1e-12 * (1 + std::abs(m[0].cost_u1)));
-      EXPECT_NEAR(m[i].cost_u2, m[0].cost_u2, 1e-12 * std::abs(m[0].cost_u2));
-      EXPECT_NEAR(m[i].final_theta, m[0].final_theta, 1e-12);
+      worst = std::max({worst, std::abs(m[i].costs[0] - m[0].costs[0]) / std::abs(m[0].costs[0]),
+                        std::abs(m[i].costs[1] - m[0].costs[1]) / (1 + std::abs(m[0].costs[1])),
+                        std::abs(m[i].costs[2] - m[0].costs[2]) / std::abs(m[0].costs[2])});
+      EXPECT_NEAR(m[i].costs[0], m[0].costs[0], 1e-12 * std::abs(m[0].costs[0]));
+      EXPECT_NEAR(m[i].costs[1], m[0].costs[1], 1e-12 * (1 + std::abs(m[0].costs[1])));
+      EXPECT_NEAR(m[i].costs[2], m[0].costs[2], 1e-12 * std::abs(m[0].costs[2]));
+      EXPECT_NEAR(m[i].final_angle, m[0].final_angle, 1e-12);
     }
     measured(std::string(c.name) + ": costs, sample period 0.05 / 0.003 vs 0.01", worst, 1e-12);
   }
 }
 
 // dopri5 at rtol = atol = 1e-9 (the scenarios' setting) against 1e-12: the costs agree to ~1e-6
-// relative (NUMERICS.md: ~1e-7 at 1e-9).
+// relative (docs/numerics.md#integrator: ~1e-7 at 1e-9 against 1e-13).
 //   int |mu| dt   smooth integrand: bound 1e-6 (measured worst 4e-8 over the cases and over
 //                 initial_step in {1e-4 .. 3e-3}; 1e-10 typical).
 //   int (|u1|-g)  bound 1e-6 (measured worst 8.8e-7: the weighted law at ratio 16 commands u1 < 0
@@ -698,9 +698,9 @@ TEST(ThesisFigures, CostsConvergeWithTheTolerance) {
     tight.push_back({"simulation.atol", "1e-12"});
     const RunMetrics a = run_figure(c.figure, c.overrides).m();
     const RunMetrics b = run_figure(c.figure, tight).m();
-    const double e_mu = std::abs(a.cost_mu - b.cost_mu) / std::abs(b.cost_mu);
-    const double e_u1 = std::abs(a.cost_u1 - b.cost_u1) / std::abs(b.cost_u1);
-    const double e_u2 = std::abs(a.cost_u2 - b.cost_u2) / std::abs(b.cost_u2);
+    const double e_mu = std::abs(a.costs[0] - b.costs[0]) / std::abs(b.costs[0]);
+    const double e_u1 = std::abs(a.costs[1] - b.costs[1]) / std::abs(b.costs[1]);
+    const double e_u2 = std::abs(a.costs[2] - b.costs[2]) / std::abs(b.costs[2]);
     measured(std::string(c.name) + ": int|mu| 1e-9 vs 1e-12, relative", e_mu, 1e-6);
     measured(std::string(c.name) + ": int(|u1|-g) 1e-9 vs 1e-12, relative", e_u1, 1e-6);
     measured(std::string(c.name) + ": int|u2| 1e-9 vs 1e-12, relative", e_u2, 5e-6);

@@ -2,6 +2,8 @@
 // time should use the concrete type instead; this wrapper costs one switch per call.
 #pragma once
 
+#include <cstddef>
+#include <utility>
 #include <variant>
 
 #include "vtolkit/control/thrust_law.hpp"
@@ -11,15 +13,12 @@ namespace vtolkit {
 
 template <class S>
 struct AnyThrustLaw {
-  static_assert(std::variant_size_v<std::variant<ConventionalThrustLaw<S>, ModifiedThrustLaw<S>,
-                                                 NonNegativeThrustLaw<S, ModifiedThrustLaw<S>>,
-                                                 WeightedThrustLaw<S>,
-                                                 NonNegativeThrustLaw<S, WeightedThrustLaw<S>>>> == 5);
   using Variant =
       std::variant<ConventionalThrustLaw<S>, ModifiedThrustLaw<S>,
                    NonNegativeThrustLaw<S, ModifiedThrustLaw<S>>, WeightedThrustLaw<S>,
                    NonNegativeThrustLaw<S, WeightedThrustLaw<S>>>;
   Variant law{ConventionalThrustLaw<S>{}};
+  static constexpr std::size_t law_count = std::variant_size_v<Variant>;
 
   VTOLKIT_ALWAYS_INLINE S value(const Vec2<S>& F, S c, S s) const noexcept {
     return dispatch([&](const auto& l) { return l.value(F, c, s); });
@@ -50,17 +49,20 @@ struct AnyThrustLaw {
   }
 
  private:
-  /// A switch on the alternative's index: unlike std::visit (a table of function pointers in
-  /// GCC 12) it inlines, which measured ~9% of a campaign's time.
+  /// A chain of index comparisons generated for every alternative of Variant (a fold over
+  /// std::index_sequence; the compiler turns it into a switch): unlike std::visit (a table of
+  /// function pointers in GCC 12) it inlines, which measured ~9% of a campaign's time. A law added
+  /// to Variant is dispatched without editing this function. (The registry uses Boost.Mp11's
+  /// mp_with_index for the same job; the core keeps to Eigen and the standard library.)
   template <class F>
   VTOLKIT_ALWAYS_INLINE S dispatch(F&& f) const noexcept {
-    switch (law.index()) {
-      case 0: return f(*std::get_if<0>(&law));
-      case 1: return f(*std::get_if<1>(&law));
-      case 2: return f(*std::get_if<2>(&law));
-      case 3: return f(*std::get_if<3>(&law));
-      default: return f(*std::get_if<4>(&law));
-    }
+    return dispatch_impl(f, std::make_index_sequence<law_count>{});
+  }
+  template <class F, std::size_t... I>
+  VTOLKIT_ALWAYS_INLINE S dispatch_impl(F& f, std::index_sequence<I...>) const noexcept {
+    S r{};
+    (void)((law.index() == I && (r = f(*std::get_if<I>(&law)), true)) || ...);
+    return r;
   }
 };
 

@@ -1,5 +1,5 @@
-// The 6DOF cascade controller of Chapter 5 (approximate backstepping; spec chapters5-7.md
-// sections 2-3) for the symmetric VTOL vehicle (2.43) at its control point (2.46)-(2.48), as the
+// The 6DOF cascade controller of Chapter 5 (approximate backstepping; docs/chapter5.md,
+// docs/derivations.md#chapter5) for the symmetric VTOL vehicle (2.43) at its control point (2.46)-(2.48), as the
 // same pipeline of four swappable parts as the PVTOL cascade (cascade_controller.hpp):
 //   1. virtual control       a_d, a_d', a_d''  (plain / saturated / added dynamics, tracking a reference)
 //   2. inversion             k1 = m |F|, r3d = F/|F| and two derivatives, F = a_d + g Ez
@@ -8,7 +8,7 @@
 //   4. attitude backstepping (wx', wy') steering r3 onto r3d (angles or sphere error)
 // and the yaw damping tau_z = -k wz (2.45).
 //
-// Why the modified law is "approximate backstepping" (spec 2.5): with W = (1/2) e^T C1 e + (1/2)|e'|^2
+// Why the modified law is "approximate backstepping" (docs/chapter5.md#sec-2.4): with W = (1/2) e^T C1 e + (1/2)|e'|^2
 // (e = lambda - lambda_r), W' = -e'^T C2 e' + e'^T psi along the closed loop, where
 // psi = a - a_d = (T_bar/m) r3 - F is the perturbation of the otherwise negative-definite CLF
 // derivative; |e'^T psi| <= |e'| |psi|, and T_bar = m F.r3 minimises |psi| over the thrust:
@@ -60,6 +60,7 @@ struct Cascade6Output {
   Cascade6Diagnostics<S> diag;
   Memory memory_rate{};
   bool singular{false};
+  Vtol6Input<S> plant_input() const noexcept { return input; }
   bool finite() const noexcept {
     using std::isfinite;
     return isfinite(input.thrust) && isfinite(input.torque.x()) && isfinite(input.torque.y()) &&
@@ -83,6 +84,23 @@ struct Cascade6Controller {
   S offset() const noexcept { return control_point_offset(vehicle); }  // c = Ixx/(m l) (2.47)
 
   Memory initial_memory() const noexcept { return Memory{}; }
+
+  // ---- the Controller interface (sim/concepts.hpp) on the rigid-body plants ---------------------
+  Memory initial_memory(S /*t*/, const RigidBodyKinematics<S>&) const noexcept { return Memory{}; }
+  Output compute(S t, const RigidBodyKinematics<S>& k, const Memory& mem) const noexcept {
+    return evaluate<true>(k.state, k.R, mem, t);
+  }
+  Output compute_inputs(S t, const RigidBodyKinematics<S>& k, const Memory& mem) const noexcept {
+    return evaluate<false>(k.state, k.R, mem, t);
+  }
+  std::array<S, 3> switching(S t, const RigidBodyKinematics<S>& k, const Memory& mem) const noexcept {
+    return switching(k.state, k.R, mem, t);
+  }
+  /// The reference of the control point at time t, which the plant's metrics measure against.
+  PointReference<S> reference_point(S t) const noexcept {
+    const ReferenceJet<S> r = reference.jet(t);
+    return {r.p, r.v};
+  }
 
   /// The control law at time t for the CG state `s` with R = R(q) supplied.
   Output compute(const RigidBodyState<S>& s, const Mat3<S>& R, const Memory& mem, S t) const noexcept {

@@ -111,6 +111,7 @@ struct Vtol6FeedbackOutput {
   Vtol6FeedbackDiagnostics<S> diag;
   NoMemory<S> memory_rate{};
   bool singular{false};
+  Vtol6Input<S> plant_input() const noexcept { return input; }
   bool finite() const noexcept {
     using std::isfinite;
     return isfinite(input.thrust) && isfinite(input.torque.x()) && isfinite(input.torque.y()) &&
@@ -136,6 +137,12 @@ struct Vtol6FeedbackLinearisation {
   S yaw_damping{0};                                  ///< k of tau_z = -k wz [N m s] (damp)
   S pitch_tolerance = default_pitch_tolerance<S>();
   double solve_tolerance = 1e-12;
+
+  // the Controller interface (sim/concepts.hpp) on the rigid-body plants
+  Memory initial_memory(S /*t*/, const RigidBodyKinematics<S>&) const noexcept { return {}; }
+  Output compute(S /*t*/, const RigidBodyKinematics<S>& k, const Memory&) const noexcept { return compute(k.state, k.R); }
+  /// The set-point at rest, which the plant's metrics measure against.
+  PointReference<S> reference_point(S /*t*/) const noexcept { return {target_position, Vec3<S>::Zero()}; }
 
   Output compute(const RigidBodyState<S>& s) const noexcept { return compute(s, rotation_matrix(s.attitude)); }
 
@@ -182,7 +189,7 @@ struct Vtol6FeedbackLinearisation {
 // ---- zero dynamics (2.39)-(2.42) ----------------------------------------------------------------
 
 /// The zero dynamics of the linearising law for the vehicle (2.30) with E of (2.38) (lateral force
-/// a distance l below the CG; l < 0: above), re-derived (NOTES.md). On x = x_r, v = 0, psi = psi' = 0
+/// a distance l below the CG; l < 0: above), re-derived (docs/thesis-errata.md#2.40). On x = x_r, v = 0, psi = psi' = 0
 /// (2.28) gives wx = cos theta phi', wy = theta', wz = sin theta phi', and holding x'' = 0, psi'' = 0:
 ///   Tz = m g cos theta cos phi,  tau_x = l m g sin phi,  tau_y = l m g sin theta cos phi      (2.40)
 ///   tau_z = l m g (Izz/Ixx) tan theta sin phi
@@ -244,6 +251,11 @@ struct PvtolFeedbackOutput {
   PvtolFeedbackDiagnostics<S> diag;
   NoMemory<S> memory_rate{};
   bool singular{false};
+  PvtolInput<S> plant_input() const noexcept { return {u1, u2}; }
+  bool finite() const noexcept {
+    using std::isfinite;
+    return isfinite(u1) && isfinite(u2);
+  }
 };
 
 /// Feedback linearisation of the PVTOL's CG position (x, y) with eps != 0 (static law; see the
@@ -262,6 +274,14 @@ struct PvtolFeedbackLinearisation {
   S min_epsilon = S(1e-12);
 
   Memory initial_memory(const ControlPointState<S>&) const noexcept { return {}; }
+
+  // the Controller interface (sim/concepts.hpp) on the PVTOL plant
+  Memory initial_memory(S /*t*/, const PvtolKinematics<S>&) const noexcept { return {}; }
+  Output compute(S /*t*/, const PvtolKinematics<S>& k, const Memory&) const noexcept {
+    return compute_cg(k.cg, k.c, k.s);
+  }
+  /// The set-point at rest, which the plant's metrics measure against.
+  PlanarReference<S> reference_point(S /*t*/) const noexcept { return {target.x(), target.y(), S(0), S(0)}; }
 
   Output compute(const PvtolState<S>& cg, const Memory&) const noexcept {
     using std::cos;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <type_traits>
 
 #include "vtolkit/math/inline.hpp"
@@ -20,9 +21,14 @@ VTOLKIT_ALWAYS_INLINE S wrap_to_pi(S a) noexcept {
   const S two_pi = S(2) * kPi<S>;
   if constexpr (std::is_floating_point_v<S>) {
     // Fast path (no libm call): round to the nearest multiple of 2 pi by integer conversion.
+    // The integer is 32-bit for float: a 64-bit conversion is a soft-double library call on a
+    // Cortex-M4F (docs/firmware.md), and |q| < 1e9 turns covers every float angle that still has
+    // a fractional part.
+    using Int = std::conditional_t<std::is_same_v<S, float>, std::int32_t, long long>;
+    const S limit = std::is_same_v<S, float> ? S(1e9) : S(1e15);
     const S q = a * (S(1) / two_pi);
-    if (q < S(1e15) && q > S(-1e15)) {
-      const long long k = static_cast<long long>(q + (q >= S(0) ? S(0.5) : S(-0.5)));
+    if (q < limit && q > -limit) {
+      const Int k = static_cast<Int>(q + (q >= S(0) ? S(0.5) : S(-0.5)));
       S w = a - two_pi * static_cast<S>(k);  // in [-pi, pi] up to rounding
       if (w <= -kPi<S>) w += two_pi;
       if (w > kPi<S>) w -= two_pi;

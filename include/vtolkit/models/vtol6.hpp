@@ -13,7 +13,7 @@
 // point a distance l from the CG on the body z axis is tau = p x Fc. The symmetric vehicle (2.43)
 // has tau_x = l Ty, tau_y = -l Tx, which is p = -l ez: the force acts *below* the CG, so
 // tau = -l ez x Fc. (The printed (2.36) tau = l ez x Fc, a force above the CG, contradicts (2.38)
-// and (2.43); NOTES.md.) Solving Fc = E tau (2.37) gives
+// and (2.43); docs/thesis-errata.md#2.36.) Solving Fc = E tau (2.37) gives
 //   E = [0 -1/l 0; 1/l 0 0; 0 0 0]             (2.38), consistent with (2.43)
 // `coupling_matrix(l)` returns it; l < 0 models the force above the CG (the convention of (2.36)).
 #pragma once
@@ -75,6 +75,26 @@ struct RigidBodyState {
     s.body_rate = Vec3<S>(it[10], it[11], it[12]);
     return s;
   }
+};
+
+/// The state with its rotation matrix R(q), computed once per right-hand side for the controller,
+/// the plant and the metrics.
+template <class S>
+struct RigidBodyKinematics {
+  RigidBodyState<S> state;
+  Mat3<S> R = Mat3<S>::Identity();
+};
+template <class S>
+RigidBodyKinematics<S> rigid_body_kinematics(const RigidBodyState<S>& x) noexcept {
+  return {x, rotation_matrix(x.attitude)};
+}
+
+/// A point reference in space (position and velocity, inertial frame [m], [m/s]): what the plant's
+/// metrics measure the vehicle against.
+template <class S>
+struct PointReference {
+  Vec3<S> p = Vec3<S>::Zero();
+  Vec3<S> v = Vec3<S>::Zero();
 };
 
 /// The same with the attitude as the angle set of (2.27): the state X of (2.30) as printed.
