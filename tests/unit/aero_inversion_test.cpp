@@ -38,7 +38,7 @@
 #include "vtolkit/control/virtual_control6.hpp"
 #include "vtolkit/models/symmetric_vtol.hpp"
 #include "vtolkit/sim/simulate.hpp"
-#include "vtolkit/sim/vtol6_cascade_closed_loop.hpp"
+#include "vtolkit/sim/closed_loop.hpp"
 
 namespace {
 
@@ -536,6 +536,7 @@ using WindVC = PlainVirtualControl6<double>;
 using WindAtt = SphereAttitudeBackstepping<double>;
 using DragFreeCascade = Cascade6Controller<double, WindVC, WindLaw, WindAtt>;
 using AeroCascade = AeroCascade6Controller<double, WindVC, WindLaw, WindAtt, aero::FirstOrderAeroModel<double>>;
+static_assert(ControllerFor<AeroCascade, RigidBodyPlant<WindPlant>>);
 
 SymmetricVtolParams<double> wind_vehicle() {
   SymmetricVtolParams<double> p;  // the scenario's: m 2, Ixx 0.05, Izz 0.03, l 0.2
@@ -611,8 +612,9 @@ struct WindRun {
 template <class K>
 WindRun fly_in_wind(const WindPlant& plant, const K& controller, const ReferenceTrajectory<double>& ref = {},
                     double duration = 30.0, double late = 20.0, const RigidBodyState<double>* start = nullptr) {
-  Vtol6CascadeClosedLoop<K, WindPlant> loop;
-  loop.plant = plant;
+  Vtol6ClosedLoop<K, WindPlant> loop;  // RigidBodyPlant<WindPlant>: the aero plant with the metrics
+  static_cast<WindPlant&>(loop.plant) = plant;
+  loop.plant.control_point_offset = controller.offset();  // the plant's cost_mu at the control point
   loop.controller = controller;
   loop.controller.reference = ref;
   RigidBodyState<double> s0;
@@ -643,7 +645,7 @@ WindRun fly_in_wind(const WindPlant& plant, const K& controller, const Reference
   r.offset = e.e.norm();
   r.final_mu = std::sqrt(e.e.squaredNorm() + e.e_dot.squaredNorm());
   r.speed = e.e_dot.norm();
-  const auto out = loop.control(x);
+  const auto out = loop.control(duration, x);
   r.attitude_error = out.diag.attitude.error_angle;
   r.psi = out.diag.psi_norm;
   return r;

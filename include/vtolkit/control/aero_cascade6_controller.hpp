@@ -53,6 +53,24 @@ struct AeroCascade6Controller {
   S offset() const noexcept { return control_point_offset(vehicle); }
   Memory initial_memory() const noexcept { return Memory{}; }
 
+  // ---- the Controller interface (sim/concepts.hpp) on the rigid-body plants, as Cascade6Controller
+  Memory initial_memory(S /*t*/, const RigidBodyKinematics<S>&) const noexcept { return Memory{}; }
+  Output compute(S t, const RigidBodyKinematics<S>& k, const Memory& mem) const noexcept {
+    return evaluate(k.state, k.R, mem, t);
+  }
+  /// The same output (the inversion's status and the diagnostics cost little against the root).
+  Output compute_inputs(S t, const RigidBodyKinematics<S>& k, const Memory& mem) const noexcept {
+    return evaluate(k.state, k.R, mem, t);
+  }
+  std::array<S, 3> switching(S t, const RigidBodyKinematics<S>& k, const Memory& mem) const noexcept {
+    return switching(k.state, k.R, mem, t);
+  }
+  /// The reference of the control point at time t, which the plant's metrics measure against.
+  PointReference<S> reference_point(S t) const noexcept {
+    const ReferenceJet<S> r = reference.jet(t);
+    return {r.p, r.v};
+  }
+
   Output compute(const RigidBodyState<S>& s, const Mat3<S>& R, const Memory& mem, S t) const noexcept {
     return evaluate(s, R, mem, t);
   }
