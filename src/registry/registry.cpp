@@ -11,10 +11,11 @@ namespace vtolkit::app {
 ControllerEntry cascade_entry();                 // cascade_registration.cpp: Chapters 3-5
 ControllerEntry feedback_linearisation_entry();  // feedback_linearisation_registration.cpp: section 2.4
 ControllerEntry hover_pd_entry();                // hover_pd_registration.cpp: a small linear hover law
+ControllerEntry aero_cascade_entry();            // aero_cascade_registration.cpp: Chapter 6
 
 const std::vector<ControllerEntry>& controller_registry() {
   static const std::vector<ControllerEntry> entries = {cascade_entry(), feedback_linearisation_entry(),
-                                                       hover_pd_entry()};
+                                                       hover_pd_entry(), aero_cascade_entry()};
   return entries;
 }
 

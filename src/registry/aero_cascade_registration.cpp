@@ -1,0 +1,281 @@
+// Registration of the aero-aware 6DOF cascade (Chapter 6: include/vtolkit/control/aero_cascade6_controller.hpp,
+// docs/chapter6.md) on the symmetric vehicle: the Chapter 5 cascade's keys and checks (taken from the
+// cascade's own entry, so the two cannot drift apart), plus the inversion through the drag model.
+// The controller's drag model is the plant's model.aero (exact knowledge) unless aero_model: none,
+// which gives the drag-free cascade exactly. As in cascade_registration.cpp the virtual control and
+// the attitude error are dispatched statically once per run (Boost.Mp11), the thrust law at run time.
+#include <algorithm>
+#include <stdexcept>
+#include <type_traits>
+
+#include <boost/mp11/algorithm.hpp>
+#include <boost/mp11/list.hpp>
+
+#include "aero/aero_config.hpp"
+#include "registry/registry.hpp"
+#include "registry/run_loop.hpp"
+#include "vtolkit/control/aero_cascade6_controller.hpp"
+#include "vtolkit/control/any_thrust_law.hpp"
+#include "vtolkit/control/dynamic_virtual_control6.hpp"
+
+namespace vtolkit::app {
+
+ControllerEntry cascade_entry();  // cascade_registration.cpp: the 6DOF cascade's keys and checks
+
+namespace {
+
+namespace mp = boost::mp11;
+using namespace param;
+
+template <class P>
+struct scalar_of;
+template <template <class> class X, class T>
+struct scalar_of<X<T>> {
+  using type = T;
+};
+template <class P>
+using scalar_of_t = typename scalar_of<P>::type;
+
+template <class T>
+using VirtualControls6 = mp::mp_list<PlainVirtualControl6<T>, SaturatedVirtualControl6<T>, DynamicVirtualControl6<T>>;
+template <class T>
+using Attitudes6 = mp::mp_list<EulerAttitudeBackstepping<T>, SphereAttitudeBackstepping<T>>;
+const char* const kVirtualControls[] = {"plain", "saturated", "dynamic"};  // the order of the lists
+const char* const kAttitudes[] = {"angles", "sphere"};
+
+std::size_t index_of(const std::string& v, const char* const* names, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (v == names[i]) return i;
+  throw std::invalid_argument("unknown choice " + v);
+}
+
+/// The scenario's coefficient model for the float twin: evaluated in double, rounded to float (the
+/// run-time model is a variant over the first-order model and a shared RBF network, both double).
+struct FloatAeroCoefficient {
+  AnyAeroCoefficient model;
+  template <class T>
+  T normal(const T& re, const T& s) const noexcept {
+    return T(model.normal(double(re), double(s)));
+  }
+  aero::CoefficientJet<float> normal_jet(float re, float s, aero::JetOrder order = aero::JetOrder::second) const noexcept {
+    const aero::CoefficientJet<double> j = model.normal_jet(double(re), double(s), order);
+    return {float(j.value), float(j.d_re), float(j.d_s), float(j.d_re_re), float(j.d_re_s), float(j.d_s_s)};
+  }
+};
+
+template <class T>
+using CoefficientOf = std::conditional_t<std::is_same_v<T, float>, FloatAeroCoefficient, AnyAeroCoefficient>;
+
+template <class T>
+AnyThrustLaw<T> make_thrust_law(const ControllerConfig& c) {
+  AnyThrustLaw<T> t;
+  WeightedThrustLaw<T> w;
+  w.weight_ratio = T(c.number("weight_ratio"));
+  const std::string& law = c.text("thrust_law");
+  if (law == "conventional") t.law = ConventionalThrustLaw<T>{};
+  else if (law == "modified") t.law = ModifiedThrustLaw<T>{};
+  else if (law == "modified-nonnegative") t.law = NonNegativeThrustLaw<T, ModifiedThrustLaw<T>>{};
+  else if (law == "weighted") t.law = w;
+  else if (law == "weighted-nonnegative") t.law = NonNegativeThrustLaw<T, WeightedThrustLaw<T>>{w};
+  else throw std::invalid_argument("unknown thrust law " + law);
+  return t;
+}
+
+template <class T>
+ReferenceTrajectory<T> make_reference(const ControllerConfig& c) {
+  ReferenceTrajectory<T> r;
+  const std::string& kind = c.text("reference.type");
+  r.kind = kind == "step" ? ReferenceKind::step : kind == "helix" ? ReferenceKind::helix : ReferenceKind::constant;
+  auto v3 = [&](const std::string& k) {
+    return Vec3<T>(T(c.number(k + ".x")), T(c.number(k + ".y")), T(c.number(k + ".z")));
+  };
+  r.p0 = v3("reference.position");
+  r.p1 = v3("reference.to");
+  r.t_step = T(c.number("reference.time"));
+  r.centre = v3("reference.centre");
+  r.radius = T(c.number("reference.radius"));
+  r.rate = T(c.number("reference.rate"));
+  r.phase = T(c.number("reference.phase"));
+  r.climb = T(c.number("reference.climb"));
+  return r;
+}
+
+template <class VC>
+VC make_virtual6(const ControllerConfig& c, double gravity) {
+  using T = scalar_of_t<VC>;
+  VC v;
+  v.gains.c1h = T(c.number("gains.c11"));
+  v.gains.c2h = T(c.number("gains.c12"));
+  v.gains.c1v = T(c.number("gains.c21"));
+  v.gains.c2v = T(c.number("gains.c22"));
+  if constexpr (std::is_same_v<VC, SaturatedVirtualControl6<T>>) {
+    v.b0 = T(c.number("b0"));
+    const std::string& s = c.text("saturation");
+    v.saturation = s == "algebraic" ? SaturationKind::algebraic : s == "arctan" ? SaturationKind::arctan
+                                                                               : SaturationKind::tanh;
+  }
+  if constexpr (std::is_same_v<VC, DynamicVirtualControl6<T>>) {
+    v.gravity = T(gravity);
+    v.c0 = T(c.number("c0"));
+    v.D1 = T(c.number("D1"));
+    v.D2 = T(c.number("D2"));
+    v.K = T(c.number("K"));
+    v.repulsion = c.text("repulsion") == "inverse" ? RepulsionProfile::inverse : RepulsionProfile::thesis;
+    v.deflect = c.text("deflection") != "none";
+  }
+  return v;
+}
+
+/// The controller of an aero-cascade scenario: the model's vehicle and (by default) its drag model.
+template <class VC, class Att>
+auto make_aero_cascade(const Scenario& s) {
+  using T = scalar_of_t<VC>;
+  using Coefficient = CoefficientOf<T>;
+  const ControllerConfig& cc = s.controller;
+  const RigidBodyModelConfig& rb = *s.model.rigid_body;
+  AeroCascade6Controller<T, VC, AnyThrustLaw<T>, Att, Coefficient> k;
+  const double g = cc.number("gravity");
+  k.vehicle.mass = T(rb.mass);
+  k.vehicle.gravity = T(g);
+  k.vehicle.Ixx = T(rb.Ixx);
+  k.vehicle.Izz = T(rb.Izz);
+  k.vehicle.eccentricity = T(rb.eccentricity);
+  k.virtual_control = make_virtual6<VC>(cc, g);
+  k.thrust_law = make_thrust_law<T>(cc);
+  k.attitude.d1 = T(cc.number("gains.d1"));
+  k.attitude.d2 = T(cc.number("gains.d2"));
+  k.yaw_damping = T(cc.number("yaw_damping"));
+  k.reference = make_reference<T>(cc);
+  // the drag model: the plant's model.aero (configured by the same code as the plant)
+  AppAeroVtol6 plant;
+  configure_aero(plant, s.model.aero.get());
+  k.aero.enabled = plant.aero_enabled && cc.text("aero_model") == "plant";
+  k.aero.mass = T(rb.mass);
+  const aero::NormalDragParams<double>& d = plant.drag;
+  k.aero.drag = {T(d.density), T(d.viscosity), T(d.reference_area), T(d.reference_length), T(d.smoothing_speed),
+                 d.reynolds};
+  k.aero.coefficient = Coefficient{plant.coefficient};
+  k.wind = plant.wind.template cast<T>();
+  k.method = cc.text("inversion") == "approximate" ? AeroInversionMethod::approximate : AeroInversionMethod::numerical;
+  k.passes = int(cc.number("passes"));
+  k.newton.max_iterations = int(cc.number("max_iterations"));
+  k.newton.gravity = T(g);
+  return k;
+}
+
+std::vector<std::string> columns(const Scenario& s) {
+  std::vector<std::string> cols = {"T_bar_cmd", "k1",       "r3d_x",       "r3d_y",  "r3d_z",  "ad_x",     "ad_y",
+                                   "ad_z",      "psi_norm", "error_angle", "zeta1",  "zeta2",  "lyapunov",
+                                   "inversion_converged", "inversion_iterations", "inversion_residual",
+                                   "model_drag_x", "model_drag_y", "model_drag_z"};
+  if (s.controller.text("virtual_control") == "dynamic")
+    cols.insert(cols.end(), {"delta_x", "delta_y", "delta_z", "delta_dot_x", "delta_dot_y", "delta_dot_z"});
+  return cols;
+}
+
+std::vector<std::string> memory_names(const Scenario& s) {
+  if (s.controller.text("virtual_control") != "dynamic") return {};
+  return {"delta_x", "delta_y", "delta_z", "delta_dot_x", "delta_dot_y", "delta_dot_z"};
+}
+
+template <class VC, class Out, class Mem>
+void diagnostics(std::vector<double>& row, const Out& out, const Mem& mem) {
+  const auto& d = out.diag;
+  const double v[] = {d.T_bar,     d.k1,       d.r3d.x(), d.r3d.y(), d.r3d.z(), d.a_d.x(), d.a_d.y(),
+                      d.a_d.z(),   d.psi_norm, d.attitude.error_angle, d.attitude.zeta1, d.attitude.zeta2,
+                      d.attitude.lyapunov,
+                      out.inversion_status == AeroInversionStatus::converged ? 1.0 : 0.0,
+                      double(out.inversion_iterations), out.inversion_residual,
+                      out.drag.x(), out.drag.y(), out.drag.z()};
+  row.insert(row.end(), std::begin(v), std::end(v));
+  if constexpr (std::is_same_v<VC, DynamicVirtualControl6<double>>) {
+    for (int i = 0; i < 3; ++i) row.push_back(mem.delta[i]);
+    for (int i = 0; i < 3; ++i) row.push_back(mem.delta_dot[i]);
+  }
+}
+
+template <class F>
+auto with_types(const Scenario& s, F&& f) {
+  const std::size_t vc = index_of(s.controller.text("virtual_control"), kVirtualControls, 3);
+  const std::size_t att = index_of(s.controller.text("attitude_error"), kAttitudes, 2);
+  return mp::mp_with_index<3>(vc, [&](auto i) {
+    return mp::mp_with_index<2>(att, [&](auto j) {
+      return f(mp::mp_list<mp::mp_at_c<VirtualControls6<double>, i>, mp::mp_at_c<Attitudes6<double>, j>,
+                           mp::mp_at_c<VirtualControls6<float>, i>, mp::mp_at_c<Attitudes6<float>, j>>{});
+    });
+  });
+}
+
+RunResult run(const Scenario& s, bool record) {
+  return with_types(s, [&](auto types) {
+    using Types = decltype(types);
+    using VC = mp::mp_at_c<Types, 0>;
+    using Att = mp::mp_at_c<Types, 1>;
+    return run_closed_loop<RigidBodyAppPlant>(s, make_aero_cascade<VC, Att>(s), record,
+                                              [](std::vector<double>& row, double, const auto& loop, const auto& xs,
+                                                 const auto& out) { diagnostics<VC>(row, out, loop.memory(xs)); });
+  });
+}
+
+std::unique_ptr<ControllerInstance> make(const Scenario& s) {
+  return with_types(s, [&](auto types) {
+    using Types = decltype(types);
+    using VC = mp::mp_at_c<Types, 0>;
+    using Att = mp::mp_at_c<Types, 1>;
+    using VCf = mp::mp_at_c<Types, 2>;
+    using Attf = mp::mp_at_c<Types, 3>;
+    return make_instance<RigidBodyAppPlant>(s, make_aero_cascade<VC, Att>(s), make_aero_cascade<VCf, Attf>(s),
+                                            columns(s),
+                                            [](const auto& out, const auto& mem, const auto&) {
+                                              std::vector<double> row;
+                                              diagnostics<VC>(row, out, mem);
+                                              return row;
+                                            },
+                                            memory_names(s));
+  });
+}
+
+ParamSpec integer(ParamSpec p) {
+  p.kind = ParamKind::integer;
+  return p;
+}
+
+}  // namespace
+
+ControllerEntry aero_cascade_entry() {
+  const ControllerEntry cascade = cascade_entry();
+  ControllerEntry e;
+  e.name = "aero-cascade";
+  e.summary =
+      "The 6DOF cascade (Chapter 5, every key of controller.type cascade on symmetric-vtol) with the "
+      "normal drag in the outer loop (Chapter 6): the closed-loop acceleration and its rate include "
+      "the modelled drag A(v - wind, r3), and the inversion solves k r3d + A(v, r3d)/m = F for the "
+      "thrust direction, numerically (Newton, implicit-function rates) or approximately (fixed-point "
+      "passes). The drag model is the plant's model.aero; with model.aero.type none (or aero_model: "
+      "none) it is the drag-free cascade exactly.";
+  e.thesis = "Ch. 6 (section 1.1: numerical vs approximate inverse; derived: docs/chapter6.md), on Ch. 5";
+  e.plants = {"symmetric-vtol"};
+  for (const ParamSpec& p : cascade.params)
+    if (p.applies_to("symmetric-vtol")) {
+      ParamSpec q = p;
+      q.plants.clear();  // the only plant of this controller
+      e.params.push_back(q);
+    }
+  e.params.push_back(choice("inversion", "numerical", {"numerical", "approximate"},
+                            "the thrust-direction inverse with the drag: Newton on the root of (6.4), "
+                            "safeguarded by bisection (docs/chapter6.md section 5) | fixed-point passes "
+                            "(section 4)"));
+  e.params.push_back(integer(num("passes", "2", "-", "approximate: fixed-point passes (1-20)", 1.0, false, 20.0)));
+  e.params.push_back(integer(num("max_iterations", "30", "-",
+                                 "numerical: Newton iterations before the fallback (1-200)", 1.0, false, 200.0)));
+  e.params.push_back(choice("aero_model", "plant", {"plant", "none"},
+                            "the drag model the controller inverts: the plant's model.aero (exact "
+                            "knowledge) | none (the drag-free cascade)"));
+  e.finalize = cascade.finalize;  // b0 < g, the 3D deflection, the reference keys
+  e.diagnostic_columns = columns;
+  e.run = run;
+  e.make = make;
+  return e;
+}
+
+}  // namespace vtolkit::app
