@@ -22,11 +22,10 @@ def list_output() -> str:
     return r.stdout
 
 
-def listed_components(text: str) -> dict[tuple[str, str], set[str]]:
-    """{(section, component): parameter keys} from `vtolkit list` (headers read "section", "section:
-    type NAME (model.type ...)" or "section: model.type M1 | M2"; parameters are indented 4 spaces).
-    The component is the type name, else the models it applies to, else ""."""
-    components: dict[tuple[str, str], set[str]] = {}
+def component_lines(text: str):
+    """(component, parameter line) pairs of `vtolkit list`: headers read "section", "section: type
+    NAME (model.type ...)" or "section: model.type M1 | M2"; parameters are indented 4 spaces. The
+    component is (section, the type name, else the models it applies to, else "")."""
     current = None
     for line in text.splitlines():
         if line and not line.startswith((" ", "CSV", "Scenario")):
@@ -34,9 +33,18 @@ def listed_components(text: str) -> dict[tuple[str, str], set[str]]:
             rest = rest.strip()
             name = rest.split()[1] if rest.startswith("type ") else rest.removeprefix("model.type ")
             current = (section.strip(), name)
-            components.setdefault(current, set())
+            yield current, None
         elif line.startswith("    ") and not line.startswith("     ") and current is not None:
-            components[current].add(line.split()[0])
+            yield current, line
+
+
+def listed_components(text: str) -> dict[tuple[str, str], set[str]]:
+    """{(section, component): parameter keys} from `vtolkit list`."""
+    components: dict[tuple[str, str], set[str]] = {}
+    for current, line in component_lines(text):
+        keys = components.setdefault(current, set())
+        if line is not None:
+            keys.add(line.split()[0])
     return components
 
 
@@ -44,17 +52,10 @@ def plant_restricted_keys(text: str) -> dict[tuple[str, str], dict[str, set[str]
     """{(section, component): {key: model types}} for the parameters `vtolkit list` marks
     "(model.type M1 | M2 only)": the keys that apply to some of the component's models only."""
     out: dict[tuple[str, str], dict[str, set[str]]] = {}
-    current = None
-    for line in text.splitlines():
-        if line and not line.startswith((" ", "CSV", "Scenario")):
-            section, _, rest = line.partition(":")
-            rest = rest.strip()
-            name = rest.split()[1] if rest.startswith("type ") else rest.removeprefix("model.type ")
-            current = (section.strip(), name)
-        elif line.startswith("    ") and not line.startswith("     ") and current is not None:
-            m = re.search(r"\(model\.type ([^()]*) only\)$", line)
-            if m:
-                out.setdefault(current, {})[line.split()[0]] = {x.strip() for x in m.group(1).split("|")}
+    for current, line in component_lines(text):
+        m = re.search(r"\(model\.type ([^()]*) only\)$", line or "")
+        if m:
+            out.setdefault(current, {})[line.split()[0]] = {x.strip() for x in m.group(1).split("|")}
     return out
 
 
