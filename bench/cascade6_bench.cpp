@@ -98,7 +98,7 @@ Table6<typename C::Scalar, typename C::Memory> random_table6(const C& k, bool ac
     s.body_rate = Vec3<S>(S(rate(rng)), S(rate(rng)), S(yaw_rate(rng)));
     t.points[i].R = rotation_matrix(s.attitude);
     t.memory[i] = k.initial_memory();
-    if constexpr (requires { t.memory[i].delta_dot; }) {
+    if constexpr (requires { t.memory[i].template get<0>().delta_dot; }) {
       if (active) {
         const auto x = k.tracking_error(s, t.points[i].R, k.reference.jet(S(0)));
         const Vec3<S> a_d = PlainJet6<S>::value(k.virtual_control.gains, x);
@@ -107,8 +107,8 @@ Table6<typename C::Scalar, typename C::Memory> random_table6(const C& k, bool ac
         const S r = S(radius(rng)) * k.virtual_control.c0 * k.virtual_control.gravity;
         Vec3<S> target = dir * r;  // s = a_d + delta + g Ez
         target.z() -= k.virtual_control.gravity;
-        t.memory[i].delta = target - a_d;
-        t.memory[i].delta_dot = Vec3<S>(S(unit(rng)), S(unit(rng)), S(unit(rng)));
+        t.memory[i].template get<0>().delta = target - a_d;
+        t.memory[i].template get<0>().delta_dot = Vec3<S>(S(unit(rng)), S(unit(rng)), S(unit(rng)));
       }
     }
   }

@@ -266,8 +266,9 @@ void diag6(std::vector<double>& row, const Out& out, const Mem& mem) {
                       d.attitude.lyapunov};
   row.insert(row.end(), std::begin(v), std::end(v));
   if constexpr (std::is_same_v<VC, DynamicVirtualControl6<double>>) {
-    for (int i = 0; i < 3; ++i) row.push_back(mem.delta[i]);
-    for (int i = 0; i < 3; ++i) row.push_back(mem.delta_dot[i]);
+    const auto& vm = mem.template get<0>();  // the virtual control's part of the memory
+    for (int i = 0; i < 3; ++i) row.push_back(vm.delta[i]);
+    for (int i = 0; i < 3; ++i) row.push_back(vm.delta_dot[i]);
   }
 }
 

@@ -41,6 +41,7 @@
 #include <cmath>
 
 #include "vtolkit/control/thrust_direction_inversion.hpp"
+#include "vtolkit/control/translational_gains.hpp"
 #include "vtolkit/math/angle.hpp"
 #include "vtolkit/math/rotation.hpp"
 #include "vtolkit/math/vec3.hpp"
@@ -59,6 +60,7 @@ struct AttitudeCommand6 {
 
 template <class S>
 struct EulerAttitudeBackstepping {
+  using Memory = NoMemory<S>;  ///< no internal states
   S d1 = S(1), d2 = S(2);  ///< zeta'' = -d1 zeta - d2 zeta'  [1/s^2], [1/s]
   /// cos(theta) and cos(theta_d) = sqrt(D) below which the law reports `singular`: near the
   /// singularity the angle rates grow like 1/cos and an explicit integrator grinds to a halt.
@@ -127,6 +129,7 @@ struct EulerAttitudeBackstepping {
 
 template <class S>
 struct SphereAttitudeBackstepping {
+  using Memory = NoMemory<S>;  ///< no internal states
   S d1 = S(1), d2 = S(2);  ///< V = d1 theta_e^2/2 + |e_w|^2/2  [1/s^2], [1/s]
 
   AttitudeCommand6<S> compute(const Mat3<S>& R, const Vec3<S>& w_body, const DesiredThrustDirection<S>& d) const noexcept {

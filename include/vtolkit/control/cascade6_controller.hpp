@@ -29,6 +29,7 @@
 #include <cmath>
 
 #include "vtolkit/control/attitude_backstepping6.hpp"
+#include "vtolkit/control/memory_tuple.hpp"
 #include "vtolkit/control/reference_trajectory.hpp"
 #include "vtolkit/control/thrust_direction_inversion.hpp"
 #include "vtolkit/control/virtual_control6.hpp"
@@ -71,7 +72,9 @@ struct Cascade6Output {
 template <class S, class VirtualControl, class ThrustLaw, class Attitude>
 struct Cascade6Controller {
   using Scalar = S;
-  using Memory = typename VirtualControl::Memory;
+  /// The parts' memories: the virtual control's (delta, delta' of the added dynamics) and the
+  /// attitude stage's (none for the angles and sphere errors; Chapter 7's filters would go here).
+  using Memory = MemoryTuple<typename VirtualControl::Memory, typename Attitude::Memory>;
   using Output = Cascade6Output<S, Memory>;
 
   VirtualControl virtual_control;
@@ -121,7 +124,7 @@ struct Cascade6Controller {
                                         S t) const noexcept {
     std::array<S, switch_count> out{reference.switching(t), S(1), S(1)};
     const TrackingError6<S> x = tracking_error(s, R, reference.jet(t));
-    const Vec3<S> a_d = virtual_control.value(x, mem);
+    const Vec3<S> a_d = virtual_control.value(x, mem.template get<0>());
     Vec3<S> F = a_d;
     F.z() += vehicle.gravity;
     if constexpr (requires { thrust_law.switching(F, F); }) out[1] = thrust_law.switching(F, Vec3<S>(R.col(2)));
@@ -151,17 +154,18 @@ struct Cascade6Controller {
     const Vec3<S> r3_dot = thrust_axis_rate(R, w);  // wy r1 - wx r2
 
     // 1. virtual control, F = a_d + g Ez
-    const Vec3<S> a_d = virtual_control.value(x, mem);
+    const auto& vm = mem.template get<0>();
+    const Vec3<S> a_d = virtual_control.value(x, vm);
     Vec3<S> F = a_d;
     F.z() += g;
     // 3. thrust law (per unit mass), then the closed-loop acceleration and the derivatives of a_d
     const S Tm = thrust_law.value(F, r3);
     Vec3<S> a = r3 * Tm;
     a.z() -= g;                                                          // (2.48)
-    const Vec3<S> a_d_dot = virtual_control.rate(x, a, a_d, mem);
+    const Vec3<S> a_d_dot = virtual_control.rate(x, a, a_d, vm);
     const S Tm_dot = thrust_law.rate(F, a_d_dot, r3, r3_dot);
     const Vec3<S> a_dot = r3 * Tm_dot + r3_dot * Tm;
-    const Vec3<S> a_d_ddot = virtual_control.accel(x, a, a_dot, a_d, a_d_dot, mem);
+    const Vec3<S> a_d_ddot = virtual_control.accel(x, a, a_dot, a_d, a_d_dot, vm);
     // 2. inversion
     const DesiredThrustDirection<S> d =
         invert_thrust_direction(F, a_d_dot, a_d_ddot, S(g * default_inversion_tolerance<S>()));
@@ -175,10 +179,10 @@ struct Cascade6Controller {
     out.input.thrust = physical_thrust(T_bar, w, m, c);                 // (2.47)
     out.input.torque = Vec3<S>(l * out.Ty, -l * out.Tx, yaw_damping_torque(S(w.z()), yaw_damping));  // (2.44), (2.45)
     out.singular = d.singular || att.singular;
-    out.memory_rate = virtual_control.memory_rate(x, a, a_dot, a_d, a_d_dot, mem);
+    out.memory_rate.template get<0>() = virtual_control.memory_rate(x, a, a_dot, a_d, a_d_dot, vm);
     using std::sqrt;
+    if constexpr (!kDiagnostics) return out;  // the closed loop's metrics are the plant's
     out.mu_norm = sqrt(x.e.squaredNorm() + x.e_dot.squaredNorm());
-    if constexpr (!kDiagnostics) return out;
 
     Cascade6Diagnostics<S>& dg = out.diag;
     dg.k1 = m * d.k1;
