@@ -118,8 +118,28 @@ int cmd_run(const std::string& file, const std::vector<std::string>& sets, const
     throw ConfigError(kCommandLine, 1, 1, "--summary", summary + " is the scenario file; choose another output");
   if (!csv.empty() && !summary.empty() && same_file(csv, summary))
     throw ConfigError(kCommandLine, 1, 1, "--summary", summary + " is also the -o file; choose two outputs");
-  const RunResult r = run_scenario(s, !csv.empty());
-  if (!csv.empty()) write_file_atomically(csv, [&](std::ostream& o) { write_csv(o, r.series); });
+  // The CSV is streamed: each row is written as the run computes it (into the temporary file that
+  // replaces the target when the run ends), so memory does not grow with the number of samples.
+  RunResult r;
+  if (csv.empty()) {
+    r = run_scenario(s, false);
+  } else {
+    write_file_atomically(csv, [&](std::ostream& o) {
+      TimeSeries header;
+      header.columns = run_columns(s);
+      write_csv(o, header);
+      std::string line;
+      r = run_scenario(s, [&](const double* row, std::size_t n) {
+        line.clear();
+        for (std::size_t c = 0; c < n; ++c) {
+          if (c) line += ',';
+          line += format_double(row[c]);
+        }
+        line += '\n';
+        o << line;
+      });
+    });
+  }
   if (!summary.empty())
     write_file_atomically(summary, [&](std::ostream& o) { o << summary_json(s, r); });
   if (!quiet) print_summary(s, r, std::cout);

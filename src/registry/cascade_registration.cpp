@@ -155,14 +155,14 @@ std::vector<std::string> memory_names6(const Scenario& s) {
   return {"delta_x", "delta_y", "delta_z", "delta_dot_x", "delta_dot_y", "delta_dot_z"};
 }
 
-RunResult run2(const Scenario& s, bool record) {
+RunResult run2(const Scenario& s, bool record, const RowSink* sink) {
   return mp::mp_with_index<3>(virtual_index(s), [&](auto i) {
     using VC = mp::mp_at_c<VirtualControls2<double>, i>;
     const auto k = make_cascade2<VC>(s);
     return run_closed_loop<PvtolAppPlant>(s, k, record, [](std::vector<double>& row, double, const auto& loop,
                                                             const auto& xs, const auto& out) {
       diag2(row, loop.controller.virtual_control, out, loop.memory(xs), loop.plant.control_point(loop.kinematics(xs)));
-    });
+    }, sink);
   });
 }
 
@@ -282,14 +282,15 @@ auto with_cascade6_types(const Scenario& s, F&& f) {
   });
 }
 
-RunResult run6(const Scenario& s, bool record) {
+RunResult run6(const Scenario& s, bool record, const RowSink* sink) {
   return with_cascade6_types(s, [&](auto types) {
     using Types = decltype(types);
     using VC = mp::mp_at_c<Types, 0>;
     using Att = mp::mp_at_c<Types, 1>;
     return run_closed_loop<RigidBodyAppPlant>(s, make_cascade6<VC, Att>(s), record,
                                               [](std::vector<double>& row, double, const auto& loop, const auto& xs,
-                                                 const auto& out) { diag6<VC>(row, out, loop.memory(xs)); });
+                                                 const auto& out) { diag6<VC>(row, out, loop.memory(xs)); },
+                                              sink);
   });
 }
 
@@ -419,7 +420,9 @@ choice("thrust_law", "modified-nonnegative",
         only_for(num("reference.climb", "0", "m/s", "6DOF helix: vertical speed (0 = circle)"), k6dof)};
   e.finalize = finalize;
   e.diagnostic_columns = [](const Scenario& s) { return is_rigid_body_model(s.model.type) ? columns6(s) : columns2(s); };
-  e.run = [](const Scenario& s, bool record) { return is_rigid_body_model(s.model.type) ? run6(s, record) : run2(s, record); };
+  e.run = [](const Scenario& s, bool record, const RowSink* sink) {
+    return is_rigid_body_model(s.model.type) ? run6(s, record, sink) : run2(s, record, sink);
+  };
   e.make = [](const Scenario& s) { return is_rigid_body_model(s.model.type) ? make6(s) : make2(s); };
   return e;
 }

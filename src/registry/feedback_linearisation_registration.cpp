@@ -58,18 +58,20 @@ std::vector<double> diag2(const PvtolFeedbackOutput<double>& o) {
   return {o.diag.acceleration.x(), o.diag.acceleration.y()};
 }
 
-RunResult run(const Scenario& s, bool record) {
+RunResult run(const Scenario& s, bool record, const RowSink* sink) {
   if (is_rigid_body_model(s.model.type))
     return run_closed_loop<RigidBodyAppPlant>(s, make_fl6<double>(s), record,
                                               [](std::vector<double>& d, double, const auto&, const auto&, const auto& out) {
                                                 const auto v = diag6(out);
                                                 d.insert(d.end(), v.begin(), v.end());
-                                              });
+                                              },
+                                              sink);
   return run_closed_loop<PvtolAppPlant>(s, make_fl2<double>(s), record,
                                         [](std::vector<double>& d, double, const auto&, const auto&, const auto& out) {
                                           const auto v = diag2(out);
                                           d.insert(d.end(), v.begin(), v.end());
-                                        });
+                                        },
+                                        sink);
 }
 
 std::unique_ptr<ControllerInstance> make(const Scenario& s) {

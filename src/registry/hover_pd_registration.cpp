@@ -45,12 +45,13 @@ ControllerEntry hover_pd_entry() {
               num("max_tilt", "0.5", "rad", "bound of the desired roll", 0.0, true, 1.5),
               positive("gravity", "model.gravity", "m/s^2", "g assumed by the controller")};
   e.diagnostic_columns = [](const Scenario&) { return std::vector<std::string>{"theta_d", "ax_cmd", "ay_cmd"}; };
-  e.run = [](const Scenario& s, bool record) {
+  e.run = [](const Scenario& s, bool record, const RowSink* sink) {
     return run_closed_loop<PvtolAppPlant>(s, make<double>(s), record,
                                           [](std::vector<double>& row, double, const auto&, const auto&, const auto& out) {
                                             const auto v = diagnostics(out);
                                             row.insert(row.end(), v.begin(), v.end());
-                                          });
+                                          },
+                                          sink);
   };
   e.make = [](const Scenario& s) {
     return make_instance<PvtolAppPlant>(s, make<double>(s), make<float>(s), {"theta_d", "ax_cmd", "ay_cmd"},

@@ -37,7 +37,10 @@ const ControllerEntry& controller_entry(const Scenario& s) {
   return *e;
 }
 
-RunResult run_scenario(const Scenario& s, bool record_series) { return controller_entry(s).run(s, record_series); }
+RunResult run_scenario(const Scenario& s, bool record_series) {
+  return controller_entry(s).run(s, record_series, nullptr);
+}
+RunResult run_scenario(const Scenario& s, const RowSink& sink) { return controller_entry(s).run(s, true, &sink); }
 
 std::vector<std::string> run_columns(const Scenario& s) {
   std::vector<std::string> c = plant_columns(s);

@@ -89,6 +89,10 @@ class ControllerInstance {
   virtual std::vector<double> scenario_initial_state() const = 0;
 };
 
+/// Receives each sampled row as soon as it is computed (streamed output: the run then keeps no
+/// series in memory). `n` is the number of columns.
+using RowSink = std::function<void(const double* row, std::size_t n)>;
+
 /// Reports a configuration error at the position of `key` (the entry's parse hook uses it).
 using FailAt = std::function<void(const std::string& key, const std::string& message)>;
 
@@ -103,7 +107,8 @@ struct ControllerEntry {
   /// The controller's own CSV columns for this scenario (after the plant's).
   std::function<std::vector<std::string>(const Scenario&)> diagnostic_columns;
   /// Build the closed loop and run it (numerical failure is report.status, never an exception).
-  std::function<RunResult(const Scenario&, bool record_series)> run;
+  /// With a sink, the rows go to it as they are computed and the series stays empty.
+  std::function<RunResult(const Scenario&, bool record_series, const RowSink* sink)> run;
   /// The step-by-step object.
   std::function<std::unique_ptr<ControllerInstance>(const Scenario&)> make;
   bool supports(const std::string& model_type) const;
@@ -117,6 +122,9 @@ const ControllerEntry& controller_entry(const Scenario& s);  ///< throws if none
 /// Run a scenario to the end (or to its failure time). Does not throw for numerical failure:
 /// that is report.status.
 RunResult run_scenario(const Scenario& s, bool record_series = true);
+/// The same with every sampled row handed to `sink` as it is computed (the series stays empty:
+/// memory does not grow with the number of samples). `vtolkit run -o` streams its CSV this way.
+RunResult run_scenario(const Scenario& s, const RowSink& sink);
 
 /// The CSV column names of a run of this scenario: the plant's, then the controller's.
 std::vector<std::string> run_columns(const Scenario& s);

@@ -46,7 +46,7 @@ inline RigidBodyAppPlant scenario_plant(const Scenario& s, const RigidBodyAppPla
 /// the controller's diagnostic columns (ControllerEntry::diagnostic_columns) to a CSV row.
 template <class Plant, class Controller, class Diagnostics>
 RunResult run_closed_loop(const Scenario& s, const Controller& controller, bool record_series,
-                          Diagnostics&& diagnostics) {
+                          Diagnostics&& diagnostics, const RowSink* sink = nullptr) {
   using Loop = ClosedLoop<Plant, Controller>;
   Loop loop{scenario_plant(s, static_cast<const Plant*>(nullptr)), controller};
   typename Loop::State x = loop.initial_state(scenario_state(s, static_cast<const Plant*>(nullptr)));
@@ -63,6 +63,10 @@ RunResult run_closed_loop(const Scenario& s, const Controller& controller, bool 
     if (!record_series) return;
     append_plant_row(data, loop.plant, t, k, u, ref);
     diagnostics(data, t, loop, xs, out);
+    if (sink) {  // streamed: hand the row on and keep nothing
+      (*sink)(data.data(), data.size());
+      data.clear();
+    }
   };
   auto on_step = [&](double t, const typename Loop::State& xs, const typename Loop::Output& out) {
     acc.point(loop.sample(t, xs, out));
