@@ -189,8 +189,9 @@ void diagnostics(std::vector<double>& row, const Out& out, const Mem& mem) {
                       out.drag.x(), out.drag.y(), out.drag.z()};
   row.insert(row.end(), std::begin(v), std::end(v));
   if constexpr (std::is_same_v<VC, DynamicVirtualControl6<double>>) {
-    for (int i = 0; i < 3; ++i) row.push_back(mem.delta[i]);
-    for (int i = 0; i < 3; ++i) row.push_back(mem.delta_dot[i]);
+    const auto& vm = mem.template get<0>();  // the virtual control's part of the memory
+    for (int i = 0; i < 3; ++i) row.push_back(vm.delta[i]);
+    for (int i = 0; i < 3; ++i) row.push_back(vm.delta_dot[i]);
   }
 }
 
@@ -206,14 +207,15 @@ auto with_types(const Scenario& s, F&& f) {
   });
 }
 
-RunResult run(const Scenario& s, bool record) {
+RunResult run(const Scenario& s, bool record, const RowSink* sink) {
   return with_types(s, [&](auto types) {
     using Types = decltype(types);
     using VC = mp::mp_at_c<Types, 0>;
     using Att = mp::mp_at_c<Types, 1>;
     return run_closed_loop<RigidBodyAppPlant>(s, make_aero_cascade<VC, Att>(s), record,
                                               [](std::vector<double>& row, double, const auto& loop, const auto& xs,
-                                                 const auto& out) { diagnostics<VC>(row, out, loop.memory(xs)); });
+                                                 const auto& out) { diagnostics<VC>(row, out, loop.memory(xs)); },
+                                              sink);
   });
 }
 

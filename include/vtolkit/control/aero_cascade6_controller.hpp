@@ -19,6 +19,7 @@
 #include "vtolkit/aero/normal_drag.hpp"
 #include "vtolkit/control/aero_thrust_inversion.hpp"
 #include "vtolkit/control/cascade6_controller.hpp"
+#include "vtolkit/control/memory_tuple.hpp"
 
 namespace vtolkit {
 
@@ -35,7 +36,8 @@ struct AeroCascade6Output : Cascade6Output<S, Memory> {
 template <class S, class VirtualControl, class ThrustLaw, class Attitude, class Coefficient>
 struct AeroCascade6Controller {
   using Scalar = S;
-  using Memory = typename VirtualControl::Memory;
+  /// The parts' memories, as Cascade6Controller: the virtual control's, then the attitude stage's.
+  using Memory = MemoryTuple<typename VirtualControl::Memory, typename Attitude::Memory>;
   using Output = AeroCascade6Output<S, Memory>;
 
   VirtualControl virtual_control;
@@ -86,7 +88,7 @@ struct AeroCascade6Controller {
                                         S t) const noexcept {
     std::array<S, switch_count> out{reference.switching(t), S(1), S(1)};
     const TrackingError6<S> x = tracking_error(s, R, reference.jet(t));
-    const Vec3<S> a_d = virtual_control.value(x, mem);
+    const Vec3<S> a_d = virtual_control.value(x, mem.template get<0>());
     Vec3<S> F = a_d;
     F.z() += vehicle.gravity;
     if constexpr (requires { thrust_law.switching(F, F); }) out[1] = thrust_law.switching(F, Vec3<S>(R.col(2)));
@@ -115,7 +117,8 @@ struct AeroCascade6Controller {
     const Vec3<S> v_air = s.velocity - wind;  // the CG airspeed (docs/chapter6.md section 2)
 
     // 1. virtual control, F = a_d + g Ez
-    const Vec3<S> a_d = virtual_control.value(x, mem);
+    const auto& vm = mem.template get<0>();
+    const Vec3<S> a_d = virtual_control.value(x, vm);
     Vec3<S> F = a_d;
     F.z() += g;
     // 3. thrust law, the model's acceleration with the drag, and the derivatives of a_d
@@ -124,11 +127,11 @@ struct AeroCascade6Controller {
     if (aero.enabled) drag = aero::normal_drag_jet(aero.drag, aero.coefficient, v_air, r3, aero::JetOrder::first);
     Vec3<S> a = r3 * Tm + drag.force / m;
     a.z() -= g;                                                           // (2.48) + A/m
-    const Vec3<S> a_d_dot = virtual_control.rate(x, a, a_d, mem);
+    const Vec3<S> a_d_dot = virtual_control.rate(x, a, a_d, vm);
     const S Tm_dot = thrust_law.rate(F, a_d_dot, r3, r3_dot);
     const Vec3<S> A_dot = drag.d_v * a + drag.d_r3 * r3_dot;            // v' ~ sigma' = a (2.71)
     const Vec3<S> a_dot = r3 * Tm_dot + r3_dot * Tm + A_dot / m;
-    const Vec3<S> a_d_ddot = virtual_control.accel(x, a, a_dot, a_d, a_d_dot, mem);
+    const Vec3<S> a_d_ddot = virtual_control.accel(x, a, a_dot, a_d, a_d_dot, vm);
     // 2. inversion with the drag model (docs/chapter6.md sections 4-6)
     const AeroInversionRatesInput<S> rates{a_d_dot, a_d_ddot, a, a_dot};
     const AeroThrustInversion<S> inv =
@@ -146,7 +149,7 @@ struct AeroCascade6Controller {
     out.input.thrust = physical_thrust(T_bar, w, m, c);                 // (2.47)
     out.input.torque = Vec3<S>(l * out.Ty, -l * out.Tx, yaw_damping_torque(S(w.z()), yaw_damping));  // (2.44), (2.45)
     out.singular = d.singular || att.singular;
-    out.memory_rate = virtual_control.memory_rate(x, a, a_dot, a_d, a_d_dot, mem);
+    out.memory_rate.template get<0>() = virtual_control.memory_rate(x, a, a_dot, a_d, a_d_dot, vm);
     using std::sqrt;
     out.mu_norm = sqrt(x.e.squaredNorm() + x.e_dot.squaredNorm());
     out.inversion_status = inv.status;
