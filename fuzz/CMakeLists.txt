@@ -26,6 +26,9 @@ set(SANITIZERS address,undefined,float-cast-overflow)
 # the aero CSV reader. The controller parameters, their checks and the plants' metric names live in
 # the registry (src/registry/*), so its sources are compiled too (the runners come with them).
 file(GLOB REGISTRY_SOURCES ${ROOT}/src/registry/*.cpp)
+# The harnesses only parse: the registry's runners are compiled but never run here, so they are
+# built without optimisation (their closed-loop templates are most of the build's time at -O1).
+set_source_files_properties(${REGISTRY_SOURCES} PROPERTIES COMPILE_OPTIONS "-O0")
 add_library(vtolkit_fuzz_parsers STATIC
   ${ROOT}/src/scenario/scenario.cpp
   ${ROOT}/src/scenario/yaml_input.cpp

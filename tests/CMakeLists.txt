@@ -50,5 +50,5 @@ if(NOT VTOLKIT_SANITIZE)
   add_test(NAME fuzz_short
     COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run.sh 6 ${CMAKE_BINARY_DIR}/fuzz
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(fuzz_short PROPERTIES TIMEOUT 300)
+  set_tests_properties(fuzz_short PROPERTIES TIMEOUT 900)
 endif()
