@@ -12,6 +12,7 @@
 #include <boost/mp11/list.hpp>
 
 #include "aero/aero_config.hpp"
+#include "registry/cascade_parts.hpp"
 #include "registry/registry.hpp"
 #include "registry/run_loop.hpp"
 #include "vtolkit/control/aero_cascade6_controller.hpp"
@@ -25,29 +26,9 @@ ControllerEntry cascade_entry();  // cascade_registration.cpp: the 6DOF cascade'
 namespace {
 
 namespace mp = boost::mp11;
+using namespace cascade_parts;
 using namespace param;
 
-template <class P>
-struct scalar_of;
-template <template <class> class X, class T>
-struct scalar_of<X<T>> {
-  using type = T;
-};
-template <class P>
-using scalar_of_t = typename scalar_of<P>::type;
-
-template <class T>
-using VirtualControls6 = mp::mp_list<PlainVirtualControl6<T>, SaturatedVirtualControl6<T>, DynamicVirtualControl6<T>>;
-template <class T>
-using Attitudes6 = mp::mp_list<EulerAttitudeBackstepping<T>, SphereAttitudeBackstepping<T>>;
-const char* const kVirtualControls[] = {"plain", "saturated", "dynamic"};  // the order of the lists
-const char* const kAttitudes[] = {"angles", "sphere"};
-
-std::size_t index_of(const std::string& v, const char* const* names, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i)
-    if (v == names[i]) return i;
-  throw std::invalid_argument("unknown choice " + v);
-}
 
 /// The scenario's coefficient model for the float twin: evaluated in double, rounded to float (the
 /// run-time model is a variant over the first-order model and a shared RBF network, both double).
@@ -66,65 +47,6 @@ struct FloatAeroCoefficient {
 template <class T>
 using CoefficientOf = std::conditional_t<std::is_same_v<T, float>, FloatAeroCoefficient, AnyAeroCoefficient>;
 
-template <class T>
-AnyThrustLaw<T> make_thrust_law(const ControllerConfig& c) {
-  AnyThrustLaw<T> t;
-  WeightedThrustLaw<T> w;
-  w.weight_ratio = T(c.number("weight_ratio"));
-  const std::string& law = c.text("thrust_law");
-  if (law == "conventional") t.law = ConventionalThrustLaw<T>{};
-  else if (law == "modified") t.law = ModifiedThrustLaw<T>{};
-  else if (law == "modified-nonnegative") t.law = NonNegativeThrustLaw<T, ModifiedThrustLaw<T>>{};
-  else if (law == "weighted") t.law = w;
-  else if (law == "weighted-nonnegative") t.law = NonNegativeThrustLaw<T, WeightedThrustLaw<T>>{w};
-  else throw std::invalid_argument("unknown thrust law " + law);
-  return t;
-}
-
-template <class T>
-ReferenceTrajectory<T> make_reference(const ControllerConfig& c) {
-  ReferenceTrajectory<T> r;
-  const std::string& kind = c.text("reference.type");
-  r.kind = kind == "step" ? ReferenceKind::step : kind == "helix" ? ReferenceKind::helix : ReferenceKind::constant;
-  auto v3 = [&](const std::string& k) {
-    return Vec3<T>(T(c.number(k + ".x")), T(c.number(k + ".y")), T(c.number(k + ".z")));
-  };
-  r.p0 = v3("reference.position");
-  r.p1 = v3("reference.to");
-  r.t_step = T(c.number("reference.time"));
-  r.centre = v3("reference.centre");
-  r.radius = T(c.number("reference.radius"));
-  r.rate = T(c.number("reference.rate"));
-  r.phase = T(c.number("reference.phase"));
-  r.climb = T(c.number("reference.climb"));
-  return r;
-}
-
-template <class VC>
-VC make_virtual6(const ControllerConfig& c, double gravity) {
-  using T = scalar_of_t<VC>;
-  VC v;
-  v.gains.c1h = T(c.number("gains.c11"));
-  v.gains.c2h = T(c.number("gains.c12"));
-  v.gains.c1v = T(c.number("gains.c21"));
-  v.gains.c2v = T(c.number("gains.c22"));
-  if constexpr (std::is_same_v<VC, SaturatedVirtualControl6<T>>) {
-    v.b0 = T(c.number("b0"));
-    const std::string& s = c.text("saturation");
-    v.saturation = s == "algebraic" ? SaturationKind::algebraic : s == "arctan" ? SaturationKind::arctan
-                                                                               : SaturationKind::tanh;
-  }
-  if constexpr (std::is_same_v<VC, DynamicVirtualControl6<T>>) {
-    v.gravity = T(gravity);
-    v.c0 = T(c.number("c0"));
-    v.D1 = T(c.number("D1"));
-    v.D2 = T(c.number("D2"));
-    v.K = T(c.number("K"));
-    v.repulsion = c.text("repulsion") == "inverse" ? RepulsionProfile::inverse : RepulsionProfile::thesis;
-    v.deflect = c.text("deflection") != "none";
-  }
-  return v;
-}
 
 /// The controller of an aero-cascade scenario: the model's vehicle and (by default) its drag model.
 template <class VC, class Att>

@@ -1,0 +1,131 @@
+// The parts of the cascade registrations (cascade_registration.cpp: Chapters 3-5;
+// aero_cascade_registration.cpp: Chapter 6) that both build from a scenario's parameters: the
+// type lists the virtual control and attitude error are dispatched over (Boost.Mp11), the thrust
+// law, the 6DOF reference and virtual control. One definition for both registrations.
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include <boost/mp11/algorithm.hpp>
+#include <boost/mp11/list.hpp>
+
+#include "scenario/scenario.hpp"
+#include "vtolkit/control/any_thrust_law.hpp"
+#include "vtolkit/control/any_virtual_control.hpp"
+#include "vtolkit/control/attitude_backstepping6.hpp"
+#include "vtolkit/control/dynamic_virtual_control6.hpp"
+#include "vtolkit/control/reference_trajectory.hpp"
+#include "vtolkit/control/virtual_control6.hpp"
+
+namespace vtolkit::app::cascade_parts {
+
+namespace mp = boost::mp11;
+
+/// The scalar of a part template (PlainVirtualControl<float> -> float).
+template <class P>
+struct scalar_of;
+
+template <template <class> class X, class T>
+struct scalar_of<X<T>> {
+  using type = T;
+};
+
+template <class P>
+using scalar_of_t = typename scalar_of<P>::type;
+
+template <class T>
+using VirtualControls2 = mp::mp_list<PlainVirtualControl<T>, SaturatedVirtualControl<T>, DynamicVirtualControl<T>>;
+
+template <class T>
+using VirtualControls6 = mp::mp_list<PlainVirtualControl6<T>, SaturatedVirtualControl6<T>, DynamicVirtualControl6<T>>;
+
+template <class T>
+using Attitudes6 = mp::mp_list<EulerAttitudeBackstepping<T>, SphereAttitudeBackstepping<T>>;
+
+/// The choices in the order of the type lists above.
+inline constexpr const char* kVirtualControls[] = {"plain", "saturated", "dynamic"};
+inline constexpr const char* kAttitudes[] = {"angles", "sphere"};
+
+inline std::size_t index_of(const std::string& v, const char* const* names, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (v == names[i]) return i;
+  throw std::invalid_argument("unknown choice " + v);
+}
+
+inline std::size_t virtual_index(const Scenario& s) { return index_of(s.controller.text("virtual_control"), kVirtualControls, 3); }
+
+inline std::size_t attitude_index(const Scenario& s) { return index_of(s.controller.text("attitude_error"), kAttitudes, 2); }
+
+inline double controller_gravity(const Scenario& s) { return s.controller.number("gravity"); }
+
+template <class T>
+AnyThrustLaw<T> make_thrust_law(const ControllerConfig& c) {
+  AnyThrustLaw<T> t;
+  WeightedThrustLaw<T> w;
+  w.weight_ratio = T(c.number("weight_ratio"));
+  const std::string& law = c.text("thrust_law");
+  if (law == "conventional") t.law = ConventionalThrustLaw<T>{};
+  else if (law == "modified") t.law = ModifiedThrustLaw<T>{};
+  else if (law == "modified-nonnegative") t.law = NonNegativeThrustLaw<T, ModifiedThrustLaw<T>>{};
+  else if (law == "weighted") t.law = w;
+  else if (law == "weighted-nonnegative") t.law = NonNegativeThrustLaw<T, WeightedThrustLaw<T>>{w};
+  else throw std::invalid_argument("unknown thrust law " + law);
+  return t;
+}
+
+inline SaturationKind saturation_of(const std::string& s) {
+  return s == "algebraic" ? SaturationKind::algebraic : s == "arctan" ? SaturationKind::arctan : SaturationKind::tanh;
+}
+
+inline RepulsionProfile repulsion_of(const std::string& s) {
+  return s == "inverse" ? RepulsionProfile::inverse : RepulsionProfile::thesis;
+}
+
+template <class T>
+ReferenceTrajectory<T> make_reference(const ControllerConfig& c) {
+  ReferenceTrajectory<T> r;
+  const std::string& kind = c.text("reference.type");
+  r.kind = kind == "step" ? ReferenceKind::step : kind == "helix" ? ReferenceKind::helix : ReferenceKind::constant;
+  auto v3 = [&](const std::string& k) {
+    return Vec3<T>(T(c.number(k + ".x")), T(c.number(k + ".y")), T(c.number(k + ".z")));
+  };
+  r.p0 = v3("reference.position");
+  r.p1 = v3("reference.to");
+  r.t_step = T(c.number("reference.time"));
+  r.centre = v3("reference.centre");
+  r.radius = T(c.number("reference.radius"));
+  r.rate = T(c.number("reference.rate"));
+  r.phase = T(c.number("reference.phase"));
+  r.climb = T(c.number("reference.climb"));
+  return r;
+}
+
+template <class VC>
+VC make_virtual6(const ControllerConfig& c, double gravity) {
+  using T = scalar_of_t<VC>;
+  VC v;
+  v.gains.c1h = T(c.number("gains.c11"));
+  v.gains.c2h = T(c.number("gains.c12"));
+  v.gains.c1v = T(c.number("gains.c21"));
+  v.gains.c2v = T(c.number("gains.c22"));
+  if constexpr (std::is_same_v<VC, SaturatedVirtualControl6<T>>) {
+    v.b0 = T(c.number("b0"));
+    v.saturation = saturation_of(c.text("saturation"));
+  }
+  if constexpr (std::is_same_v<VC, DynamicVirtualControl6<T>>) {
+    v.gravity = T(gravity);
+    v.c0 = T(c.number("c0"));
+    v.D1 = T(c.number("D1"));
+    v.D2 = T(c.number("D2"));
+    v.K = T(c.number("K"));
+    v.repulsion = repulsion_of(c.text("repulsion"));
+    v.deflect = c.text("deflection") != "none";
+  }
+  return v;
+}
+
+
+}  // namespace vtolkit::app::cascade_parts
