@@ -203,6 +203,7 @@ void BM_AeroInversionControllerDragFree(benchmark::State& state) {
   Cascade6Controller<double, VC, Law, Att> k;
   configure(k);
   controller(state, k);
+  state.counters["controller_bytes"] = double(sizeof k);  // the whole law's parameters and tables
 }
 BENCHMARK(BM_AeroInversionControllerDragFree);
 
@@ -213,6 +214,9 @@ void BM_AeroInversionController(benchmark::State& state) {
   k.wind = Vec3<double>(8, 0, 0);
   k.method = state.range(0) == 0 ? AeroInversionMethod::approximate : AeroInversionMethod::numerical;
   controller(state, k);
+  // the whole law's parameters and tables: the drag model (the spline of CD(Re)) is the only table
+  state.counters["controller_bytes"] = double(sizeof k);
+  state.counters["drag_model_bytes"] = double(sizeof k.aero);
 }
 BENCHMARK(BM_AeroInversionController)->ArgName("numerical")->Arg(0)->Arg(1);
 

@@ -189,8 +189,9 @@ int cmd_mc(const std::string& file, const std::vector<std::string>& sets, std::s
 }
 
 int cmd_reproduce(const std::string& name, const std::string& out_dir, bool plot,
-                  unsigned threads) {
+                  unsigned threads, std::uint64_t runs) {
   ReproduceOptions o;
+  o.runs = runs;
   o.output_dir = out_dir;
   o.plot = plot;
   o.threads = threads;
@@ -304,6 +305,7 @@ int main(int argc, char** argv) {
   std::string repro_name, repro_dir;
   bool repro_plot = false;
   unsigned repro_threads = 0;
+  std::uint64_t repro_runs = 0;
   std::string repro_help = "reproduce a thesis figure or table:";
   for (const auto& r : reproductions()) repro_help += "\n  " + r.name + ": " + r.thesis;
   auto* rep = app.add_subcommand("reproduce", repro_help);
@@ -311,6 +313,7 @@ int main(int argc, char** argv) {
   rep->add_option("--output-dir", repro_dir, "where the files go (default out/reproduce/NAME)");
   rep->add_flag("--plot", repro_plot, "also write the PNG figures (Debian python3 + matplotlib)");
   rep->add_option("--threads", repro_threads, "worker threads for campaigns (default: all)");
+  rep->add_option("--runs", repro_runs, "chapter6: only the first N runs of each campaign (a quick check; default all)");
 
   auto* mc = app.add_subcommand("mc", "run a Monte Carlo campaign (paired, parallel, resumable)");
   mc->add_option("campaign", campaign_file, "campaign YAML file")->required();
@@ -340,7 +343,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return cmd_run(file, sets, csv, summary, quiet);
     if (list->parsed()) return cmd_list();
     if (mc->parsed()) return cmd_mc(campaign_file, mc_sets, out_dir, threads, resume);
-    if (rep->parsed()) return cmd_reproduce(repro_name, repro_dir, repro_plot, repro_threads);
+    if (rep->parsed()) return cmd_reproduce(repro_name, repro_dir, repro_plot, repro_threads, repro_runs);
     if (aero.parsed()) return aero.run(argc, argv);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";

@@ -145,6 +145,7 @@ std::string header_line(const CampaignSpec& c) {
   for (const auto& k : c.sampled_keys()) h += "," + k;
   h += ",status,t_end";
   for (const auto& m : campaign_metric_names(c)) h += "," + m;
+  for (const auto* q : campaign_quantities(c)) h += "," + q->name;
   h += ",steps,rhs_evaluations,events,message";
   return h;
 }
@@ -152,6 +153,8 @@ std::string header_line(const CampaignSpec& c) {
 RunRow execute_run(const CampaignSpec& c, std::uint64_t i) {
   const std::vector<double> values = sample_run(c, i);
   const std::vector<std::string> keys = c.sampled_keys();
+  const std::vector<const RunQuantitySpec*> quantities = campaign_quantities(c);
+  const std::string no_quantities(quantities.size(), ',');
   std::string text;
   for (const auto& v : c.controllers) {
     Scenario s = v.scenario;
@@ -175,7 +178,7 @@ RunRow execute_run(const CampaignSpec& c, std::uint64_t i) {
     if (!invalid.empty()) {
       text += ",invalid,0";
       for (std::size_t m = 0; m < names.size(); ++m) text += ",";
-      text += ",0,0,0," + csv_message(invalid) + "\n";
+      text += no_quantities + ",0,0,0," + csv_message(invalid) + "\n";
       continue;
     }
     RunResult r;
@@ -184,12 +187,16 @@ RunRow execute_run(const CampaignSpec& c, std::uint64_t i) {
     } catch (const std::exception& e) {
       text += ",failed,0";
       for (std::size_t m = 0; m < names.size(); ++m) text += ",";
-      text += ",0,0,0," + csv_message(e.what()) + "\n";
+      text += no_quantities + ",0,0,0," + csv_message(e.what()) + "\n";
       continue;
     }
     text += std::string(",") + to_string(r.report.status) + "," + csv_number(r.report.t_end);
     for (const auto& name : names) {  // the plant's metrics; an undefined one is an empty field
       const std::optional<double> x = r.metric(name);
+      text += "," + (x ? csv_number(*x) : std::string());
+    }
+    for (const auto* q : quantities) {  // the controller's per-run quantities (empty: not its own)
+      const std::optional<double> x = r.quantity(q->name);
       text += "," + (x ? csv_number(*x) : std::string());
     }
     text += "," + std::to_string(r.report.steps) + "," + std::to_string(r.report.rhs_evaluations) +
@@ -384,9 +391,19 @@ CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
   const PlantEntry& plant = plant_entry(c.model_type);
   std::string defs = "metrics (model " + c.model_type + ", the same definition for every controller):\n";
   for (const auto& name : c.metrics) {
-    const MetricSpec* m = plant.find_metric(name);
-    j["metric_definitions"][name] = {{"unit", m->unit}, {"definition", m->definition}};
-    defs += "  " + name + " [" + m->unit + "]: " + m->definition + "\n";
+    std::string unit, definition;
+    if (const MetricSpec* m = plant.find_metric(name)) {
+      unit = m->unit;
+      definition = m->definition;
+    } else {
+      for (const auto* q : campaign_quantities(c))
+        if (q->name == name) {
+          unit = q->unit;
+          definition = q->definition + " (a quantity of the controller, not of the plant)";
+        }
+    }
+    j["metric_definitions"][name] = {{"unit", unit}, {"definition", definition}};
+    defs += "  " + name + " [" + unit + "]: " + definition + "\n";
   }
   j["campaign"]["model"] = c.model_type;
   write_file_atomically(summary, [&](std::ostream& s) { s << j.dump(2) << "\n"; });

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "registry/registry.hpp"
 #include "scenario/scenario.hpp"
 
 namespace vtolkit::app {
@@ -61,6 +62,11 @@ std::vector<double> sample_run(const CampaignSpec& spec, std::uint64_t run);
 
 /// Every metric name a run of this campaign reports (its plant's), in runs.csv order.
 const std::vector<std::string>& campaign_metric_names(const CampaignSpec& c);
+
+/// The per-run quantities the campaign's controllers declare (ControllerEntry::run_quantities; the
+/// union by name, in order of first appearance): runs.csv holds them after the plant's metrics, an
+/// empty field for a controller that does not declare one.
+std::vector<const RunQuantitySpec*> campaign_quantities(const CampaignSpec& c);
 
 struct CampaignOptions {
   std::string output_dir;

@@ -128,6 +128,17 @@ const std::vector<std::string>& campaign_metric_names(const CampaignSpec& c) {
   return plant_entry(c.model_type).metric_names_ref();
 }
 
+std::vector<const RunQuantitySpec*> campaign_quantities(const CampaignSpec& c) {
+  std::vector<const RunQuantitySpec*> q;
+  for (const auto& v : c.controllers)
+    for (const auto& spec : controller_entry(v.scenario).run_quantities) {
+      bool seen = false;
+      for (const auto* p : q) seen = seen || p->name == spec.name;
+      if (!seen) q.push_back(&spec);
+    }
+  return q;
+}
+
 namespace {
 
 /// Whether an error on scenario/campaign key `key` is about the value a command-line override at
@@ -403,10 +414,16 @@ CampaignSpec load_campaign_impl(const std::string& path, const std::vector<Overr
       const YAML::Node m = root["metrics"];
       for (std::size_t i = 0; i < m.size(); ++i) {
         const std::string name = m[i].Scalar();
-        if (!plant.find_metric(name))
+        bool quantity = false;  // or a per-run quantity of one of the controllers
+        std::vector<std::string> names = plant.metric_names();
+        for (const auto* q : campaign_quantities(c)) {
+          quantity = quantity || q->name == name;
+          names.push_back(q->name);
+        }
+        if (!plant.find_metric(name) && !quantity)
           fail(path, m[i], "metrics",
                "unknown metric \"" + name + "\" for model " + c.model_type + "; expected one of: " +
-                   join(plant.metric_names()));
+                   join(names));
         c.metrics.push_back(name);
       }
     } else {

@@ -30,10 +30,27 @@ using namespace cascade_parts;
 using namespace param;
 
 
-/// The scenario's coefficient model for the float twin: evaluated in double, rounded to float (the
-/// run-time model is a variant over the first-order model and a shared RBF network, both double).
-struct FloatAeroCoefficient {
+/// The controller's coefficient model: the scenario's model.aero coefficient times aero_model_scale
+/// (1: exact knowledge; 0.8, 1.2: the model-mismatch rows of docs/chapter6.md). Multiplying by 1.0 is
+/// exact, so scale 1 is the plant's model bit for bit.
+struct ControllerAeroCoefficient {
   AnyAeroCoefficient model;
+  double scale = 1.0;
+  template <class T>
+  T normal(const T& re, const T& s) const noexcept {
+    return model.normal(re, s) * T(scale);
+  }
+  aero::CoefficientJet<double> normal_jet(double re, double s, aero::JetOrder order = aero::JetOrder::second) const noexcept {
+    aero::CoefficientJet<double> j = model.normal_jet(re, s, order);
+    for (double* x : {&j.value, &j.d_re, &j.d_s, &j.d_re_re, &j.d_re_s, &j.d_s_s}) *x *= scale;
+    return j;
+  }
+};
+
+/// The same for the float twin: evaluated in double, rounded to float (the run-time model is a
+/// variant over the first-order model and a shared RBF network, both double).
+struct FloatAeroCoefficient {
+  ControllerAeroCoefficient model;
   template <class T>
   T normal(const T& re, const T& s) const noexcept {
     return T(model.normal(double(re), double(s)));
@@ -45,7 +62,7 @@ struct FloatAeroCoefficient {
 };
 
 template <class T>
-using CoefficientOf = std::conditional_t<std::is_same_v<T, float>, FloatAeroCoefficient, AnyAeroCoefficient>;
+using CoefficientOf = std::conditional_t<std::is_same_v<T, float>, FloatAeroCoefficient, ControllerAeroCoefficient>;
 
 
 /// The controller of an aero-cascade scenario: the model's vehicle and (by default) its drag model.
@@ -76,7 +93,7 @@ auto make_aero_cascade(const Scenario& s) {
   const aero::NormalDragParams<double>& d = plant.drag;
   k.aero.drag = {T(d.density), T(d.viscosity), T(d.reference_area), T(d.reference_length), T(d.smoothing_speed),
                  d.reynolds};
-  k.aero.coefficient = Coefficient{plant.coefficient};
+  k.aero.coefficient = Coefficient{ControllerAeroCoefficient{plant.coefficient, cc.number("aero_model_scale")}};
   k.wind = plant.wind.template cast<T>();
   k.method = cc.text("inversion") == "approximate" ? AeroInversionMethod::approximate : AeroInversionMethod::numerical;
   k.passes = int(cc.number("passes"));
@@ -195,8 +212,25 @@ ControllerEntry aero_cascade_entry() {
   e.params.push_back(choice("aero_model", "plant", {"plant", "none"},
                             "the drag model the controller inverts: the plant's model.aero (exact "
                             "knowledge) | none (the drag-free cascade)"));
+  e.params.push_back(num("aero_model_scale", "1", "-",
+                          "factor on the controller's normal-force coefficient CN against the plant's "
+                          "(1: exact knowledge; 0.8, 1.2: model mismatch)", 0.0, false, 10.0));
   e.finalize = cascade.finalize;  // b0 < g, the 3D deflection, the reference keys
   e.diagnostic_columns = columns;
+  using Reduce = RunQuantitySpec::Reduce;
+  e.run_quantities = {
+      {"inversion_iterations_mean", "-",
+       "mean over the sampled rows of the inversion's iterations (numerical: Newton iterates incl. the "
+       "accepting one; approximate: the passes; 0 without a drag model)",
+       "inversion_iterations", Reduce::mean},
+      {"inversion_iterations_max", "-", "max over the sampled rows of the inversion's iterations",
+       "inversion_iterations", Reduce::max},
+      {"inversion_failures", "samples",
+       "sampled rows at which the numerical inverse did not converge (iteration_cap, no_bracket, "
+       "singular; the law then uses one approximate pass)",
+       "inversion_converged", Reduce::count_below, 0.5},
+      {"inversion_residual_max", "m/s^2", "max over the sampled rows of |k r3d + A(v, r3d)/m - F|",
+       "inversion_residual", Reduce::max}};
   e.run = run;
   e.make = make;
   return e;

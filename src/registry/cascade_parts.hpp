@@ -88,7 +88,12 @@ template <class T>
 ReferenceTrajectory<T> make_reference(const ControllerConfig& c) {
   ReferenceTrajectory<T> r;
   const std::string& kind = c.text("reference.type");
-  r.kind = kind == "step" ? ReferenceKind::step : kind == "helix" ? ReferenceKind::helix : ReferenceKind::constant;
+  r.kind = kind == "step"           ? ReferenceKind::step
+           : kind == "helix"        ? ReferenceKind::helix
+           : kind == "figure-eight" ? ReferenceKind::figure_eight
+           : kind == "velocity"     ? ReferenceKind::velocity
+           : kind == "speed-step"   ? ReferenceKind::speed_step
+                                    : ReferenceKind::constant;
   auto v3 = [&](const std::string& k) {
     return Vec3<T>(T(c.number(k + ".x")), T(c.number(k + ".y")), T(c.number(k + ".z")));
   };
@@ -100,6 +105,9 @@ ReferenceTrajectory<T> make_reference(const ControllerConfig& c) {
   r.rate = T(c.number("reference.rate"));
   r.phase = T(c.number("reference.phase"));
   r.climb = T(c.number("reference.climb"));
+  r.v0 = v3("reference.velocity");
+  r.v1 = v3("reference.velocity_to");
+  r.ramp = T(c.number("reference.ramp"));
   return r;
 }
 

@@ -231,17 +231,32 @@ void finalize(Scenario& sc, const std::vector<std::string>& given, const FailAt&
   if (!is_rigid_body_model(sc.model.type)) return;
   if (c.text("deflection") == "thesis-raw")
     fail("deflection", "thesis-raw is the 2D law (4.45); the 3D h2 is continuous: expected one of: thesis, none");
-  const std::map<std::string, std::vector<std::string>> only = {
-      {"constant", {"reference.to.x", "reference.to.y", "reference.to.z", "reference.time", "reference.centre.x",
-                    "reference.centre.y", "reference.centre.z", "reference.radius", "reference.rate",
-                    "reference.phase", "reference.climb"}},
-      {"step", {"reference.centre.x", "reference.centre.y", "reference.centre.z", "reference.radius",
-                "reference.rate", "reference.phase", "reference.climb"}},
-      {"helix", {"reference.position.x", "reference.position.y", "reference.position.z", "reference.to.x",
-                 "reference.to.y", "reference.to.z", "reference.time"}}};
+  // the reference keys each reference.type reads; any other reference.* key given is an error
+  const std::vector<std::string> position = {"reference.position.x", "reference.position.y", "reference.position.z"};
+  const std::vector<std::string> curve = {"reference.centre.x", "reference.centre.y", "reference.centre.z",
+                                          "reference.radius",   "reference.rate",     "reference.phase",
+                                          "reference.climb"};
+  auto cat = [](std::vector<std::vector<std::string>> parts) {
+    std::vector<std::string> all;
+    for (auto& p : parts) all.insert(all.end(), p.begin(), p.end());
+    return all;
+  };
+  const std::vector<std::string> velocity = {"reference.velocity.x", "reference.velocity.y", "reference.velocity.z"};
+  const std::map<std::string, std::vector<std::string>> reads = {
+      {"constant", position},
+      {"step", cat({position, {"reference.to.x", "reference.to.y", "reference.to.z", "reference.time"}})},
+      {"helix", curve},
+      {"figure-eight", curve},
+      {"velocity", cat({position, velocity})},
+      {"speed-step", cat({position, velocity,
+                          {"reference.velocity_to.x", "reference.velocity_to.y", "reference.velocity_to.z",
+                           "reference.time", "reference.ramp"}})}};
   const std::string& kind = c.text("reference.type");
-  for (const auto& k : only.at(kind))
-    if (has(k)) fail(k, "does not apply to reference.type " + kind);
+  const std::vector<std::string>& applies = reads.at(kind);
+  for (const auto& k : given)
+    if (k.rfind("reference.", 0) == 0 && k != "reference.type" &&
+        std::find(applies.begin(), applies.end(), k) == applies.end())
+      fail(k, "does not apply to reference.type " + kind);
 }
 
 }  // namespace
@@ -311,9 +326,12 @@ choice("thrust_law", "modified-nonnegative",
                "6DOF: roll/pitch errors with exact linear dynamics (singular at pitch +-pi/2) | "
                "geometric error on S^2, V' = -d2 |e_w|^2 (docs/chapter5.md)"), k6dof),
         only_for(nonnegative("yaw_damping", "0.02", "N m s", "6DOF: k of tau_z = -k wz (2.45)"), k6dof),
-        only_for(choice("reference.type", "constant", {"constant", "step", "helix"},
+        only_for(choice("reference.type", "constant", {"constant", "step", "helix", "figure-eight", "velocity", "speed-step"},
                "6DOF reference lambda_r(t) of the control point: position | position, then `to` "
-               "from `time` | centre + radius (cos, sin)(rate t + phase) + climb t Ez"), k6dof),
+               "from `time` | centre + radius (cos, sin)(rate t + phase) + climb t Ez | the lemniscate of "
+               "Gerono centre + radius (sin th, sin(2 th)/2) + climb t Ez, th = rate t + phase | position + "
+               "velocity t | velocity, then velocity_to from time + ramp, a C^4 septic smoothstep in "
+               "between (include/vtolkit/control/reference_trajectory.hpp)"), k6dof),
         only_for(num("reference.position.x", "0", "m", "6DOF reference: constant / step-before x"), k6dof),
         only_for(num("reference.position.y", "0", "m", "6DOF reference: constant / step-before y"), k6dof),
         only_for(num("reference.position.z", "0", "m", "6DOF reference: constant / step-before z"), k6dof),
@@ -327,7 +345,14 @@ choice("thrust_law", "modified-nonnegative",
         only_for(nonnegative("reference.radius", "1.0", "m", "6DOF helix: radius"), k6dof),
         only_for(num("reference.rate", "0.5", "rad/s", "6DOF helix: angular rate"), k6dof),
         only_for(num("reference.phase", "0", "rad", "6DOF helix: phase at t = 0"), k6dof),
-        only_for(num("reference.climb", "0", "m/s", "6DOF helix: vertical speed (0 = circle)"), k6dof)};
+        only_for(num("reference.climb", "0", "m/s", "6DOF helix, figure-eight: vertical speed (0 = level)"), k6dof),
+        only_for(num("reference.velocity.x", "0", "m/s", "6DOF velocity / speed-step (before `time`) reference: x"), k6dof),
+        only_for(num("reference.velocity.y", "0", "m/s", "6DOF velocity / speed-step (before `time`) reference: y"), k6dof),
+        only_for(num("reference.velocity.z", "0", "m/s", "6DOF velocity / speed-step (before `time`) reference: z"), k6dof),
+        only_for(num("reference.velocity_to.x", "0", "m/s", "6DOF speed-step: x velocity from time + ramp on"), k6dof),
+        only_for(num("reference.velocity_to.y", "0", "m/s", "6DOF speed-step: y velocity from time + ramp on"), k6dof),
+        only_for(num("reference.velocity_to.z", "0", "m/s", "6DOF speed-step: z velocity from time + ramp on"), k6dof),
+        only_for(num("reference.ramp", "2.0", "s", "6DOF speed-step: duration of the velocity change", 0.0, true), k6dof)};
   e.finalize = finalize;
   e.diagnostic_columns = [](const Scenario& s) { return is_rigid_body_model(s.model.type) ? columns6(s) : columns2(s); };
   e.run = [](const Scenario& s, bool record, const RowSink* sink) {

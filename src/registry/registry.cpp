@@ -1,5 +1,7 @@
 #include "registry/registry.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "registry/run_loop.hpp"
@@ -38,10 +40,88 @@ const ControllerEntry& controller_entry(const Scenario& s) {
   return *e;
 }
 
+namespace {
+
+/// Reduces the run quantities of a controller over the sampled rows as they pass.
+class QuantityReducer {
+ public:
+  QuantityReducer(const ControllerEntry& e, const Scenario& s) : specs_(&e.run_quantities) {
+    const std::vector<std::string> cols = run_columns(s);
+    for (const auto& q : e.run_quantities) {
+      std::size_t c = 0;
+      while (c < cols.size() && cols[c] != q.column) ++c;
+      if (c == cols.size())
+        throw std::logic_error("run quantity " + q.name + " of " + e.name + ": no column " + q.column);
+      index_.push_back(c);
+    }
+    acc_.assign(index_.size(), 0.0);
+    if (!index_.empty())
+      for (std::size_t i = 0; i < index_.size(); ++i)
+        if ((*specs_)[i].reduce == RunQuantitySpec::Reduce::max) acc_[i] = -INFINITY;
+  }
+  void row(const double* r) {
+    ++rows_;
+    for (std::size_t i = 0; i < index_.size(); ++i) {
+      const double v = r[index_[i]];
+      switch ((*specs_)[i].reduce) {
+        case RunQuantitySpec::Reduce::max: acc_[i] = std::isnan(v) || std::isnan(acc_[i]) ? NAN : std::max(acc_[i], v); break;
+        case RunQuantitySpec::Reduce::mean: acc_[i] += v; break;
+        case RunQuantitySpec::Reduce::count_below: acc_[i] += v < (*specs_)[i].threshold ? 1.0 : 0.0; break;
+      }
+    }
+  }
+  void finish(RunResult& r) const {
+    for (std::size_t i = 0; i < index_.size(); ++i) {
+      double v = acc_[i];
+      if (rows_ == 0) v = NAN;
+      else if ((*specs_)[i].reduce == RunQuantitySpec::Reduce::mean) v /= double(rows_);
+      r.quantities.emplace_back((*specs_)[i].name, v);
+    }
+  }
+
+ private:
+  const std::vector<RunQuantitySpec>* specs_;
+  std::vector<std::size_t> index_;
+  std::vector<double> acc_;
+  std::size_t rows_ = 0;
+};
+
+}  // namespace
+
 RunResult run_scenario(const Scenario& s, bool record_series) {
-  return controller_entry(s).run(s, record_series, nullptr);
+  const ControllerEntry& e = controller_entry(s);
+  if (e.run_quantities.empty()) return e.run(s, record_series, nullptr);
+  QuantityReducer q(e, s);
+  RunResult r;
+  if (record_series) {
+    r = e.run(s, true, nullptr);
+    for (std::size_t i = 0; i < r.series.rows(); ++i) q.row(r.series.data.data() + i * r.series.columns.size());
+  } else {  // the rows stream through the reducer and are not kept
+    const RowSink sink = [&](const double* row, std::size_t) { q.row(row); };
+    r = e.run(s, true, &sink);
+  }
+  q.finish(r);
+  return r;
 }
-RunResult run_scenario(const Scenario& s, const RowSink& sink) { return controller_entry(s).run(s, true, &sink); }
+
+RunResult run_scenario(const Scenario& s, const RowSink& sink) {
+  const ControllerEntry& e = controller_entry(s);
+  if (e.run_quantities.empty()) return e.run(s, true, &sink);
+  QuantityReducer q(e, s);
+  const RowSink both = [&](const double* row, std::size_t n) {
+    q.row(row);
+    sink(row, n);
+  };
+  RunResult r = e.run(s, true, &both);
+  q.finish(r);
+  return r;
+}
+
+std::optional<double> RunResult::quantity(const std::string& name) const {
+  for (const auto& [n, v] : quantities)
+    if (n == name) return v;
+  return std::nullopt;
+}
 
 std::vector<std::string> run_columns(const Scenario& s) {
   std::vector<std::string> c = plant_columns(s);

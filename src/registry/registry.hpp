@@ -51,6 +51,17 @@ struct PlantEntry {
 const PlantEntry& plant_entry(const std::string& model_type);
 const std::vector<PlantEntry>& plant_registry();
 
+/// A per-run quantity a controller declares (ControllerEntry::run_quantities): one of its diagnostic
+/// columns reduced over the run's sampled rows (every simulation.sample_period, not the integrator's
+/// steps). Campaigns write them to runs.csv after the plant's metrics and can summarise them.
+struct RunQuantitySpec {
+  enum class Reduce { max, mean, count_below };
+  std::string name, unit, definition;
+  std::string column;            ///< the diagnostic column it reduces
+  Reduce reduce = Reduce::max;
+  double threshold = 0.5;        ///< count_below: the number of rows with column < threshold
+};
+
 struct RunResult {
   TimeSeries series;
   RunMetrics metrics;  ///< the features; read them by name through the plant
@@ -61,6 +72,10 @@ struct RunResult {
   std::optional<double> metric(const std::string& name) const;
   /// The metric, or NaN when undefined.
   double metric_or_nan(const std::string& name) const;
+  /// The controller's run quantities (ControllerEntry::run_quantities), in its order; NaN for a run
+  /// without sampled rows.
+  std::vector<std::pair<std::string, double>> quantities;
+  std::optional<double> quantity(const std::string& name) const;  ///< nullopt: not declared
 };
 
 /// One evaluation of a controller from the step-by-step interface: plant state in, plant input,
@@ -111,6 +126,9 @@ struct ControllerEntry {
   std::function<RunResult(const Scenario&, bool record_series, const RowSink* sink)> run;
   /// The step-by-step object.
   std::function<std::unique_ptr<ControllerInstance>(const Scenario&)> make;
+  /// Per-run quantities reduced from the diagnostic columns (optional; e.g. the inversion's iteration
+  /// and non-convergence counts of aero-cascade). run_scenario() fills RunResult::quantities.
+  std::vector<RunQuantitySpec> run_quantities;
   bool supports(const std::string& model_type) const;
 };
 

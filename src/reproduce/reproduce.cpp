@@ -1,5 +1,6 @@
 #include "reproduce/reproduce.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -91,6 +92,12 @@ const std::vector<ReproductionInfo>& campaign_infos() {
        "conventional one in 6DOF? 10^3 states from the 6DOF analogue of (3.64), "
        "{conventional, modified-nonnegative} x {sphere, angles}, both readings; hard starts",
        "scenarios/chapter5/table5_1.yaml, scenarios/chapter5/hard_starts.yaml"},
+      {"chapter6",
+       "Chapter 6 (docs/chapter6.md section 10): numerical vs approximate inverse vs the drag-free "
+       "Chapter 5 cascade, and the numerical inverse with CN off by -+20%, on constant-velocity, helix, "
+       "figure-eight and speed-step references x 3 winds x 2 initial states (paired); inversion "
+       "iterations and non-convergence per run; the Chapter 5 hard starts with the drag on",
+       "scenarios/chapter6/compare.yaml, scenarios/chapter6/hard_starts.yaml"},
   };
   return c;
 }
@@ -419,6 +426,182 @@ ReproduceResult reproduce_chapter5(const ReproduceOptions& o) {
   return res;
 }
 
+
+/// runs.csv of a campaign as columns of text (the message column is comma-free, campaign.cpp).
+struct RunsTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t col(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    throw std::runtime_error("runs.csv: no column " + name);
+  }
+  double number(std::size_t row, const std::string& name) const {
+    const std::string& v = rows[row][col(name)];
+    return v.empty() ? NAN : std::strtod(v.c_str(), nullptr);
+  }
+};
+
+RunsTable read_runs(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  RunsTable t;
+  auto split = [](const std::string& line) {
+    std::vector<std::string> f;
+    std::string cur;
+    for (char ch : line) {
+      if (ch == ',') {
+        f.push_back(cur);
+        cur.clear();
+      } else {
+        cur += ch;
+      }
+    }
+    f.push_back(cur);
+    return f;
+  };
+  std::string line;
+  if (std::getline(in, line)) t.header = split(line);
+  while (std::getline(in, line))
+    if (!line.empty()) t.rows.push_back(split(line));
+  return t;
+}
+
+/// The comparison of one campaign's rows of a controller label: statistics over its runs.
+struct Chapter6Row {
+  std::size_t runs = 0, ok = 0, settled = 0;
+  double cost_mu = 0, peak_mu = 0, final_mu_median = NAN, final_mu_max = NAN, settle_median = NAN,
+         cost_thrust = 0, iterations_mean = 0, iterations_max = NAN, failures = 0;
+};
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// Means over the runs that ended ok; the failure count summed over every run.
+Chapter6Row chapter6_row(const RunsTable& t, const std::string& label) {
+  Chapter6Row r;
+  std::vector<double> finals, settles;
+  const std::size_t c_label = t.col("controller"), c_status = t.col("status");
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    if (t.rows[i][c_label] != label) continue;
+    ++r.runs;
+    const double failures = t.number(i, "inversion_failures");
+    if (std::isfinite(failures)) r.failures += failures;
+    if (t.rows[i][c_status] != "ok") continue;
+    ++r.ok;
+    r.cost_mu += t.number(i, "cost_mu");
+    r.peak_mu += t.number(i, "peak_mu");
+    r.cost_thrust += t.number(i, "cost_thrust");
+    r.iterations_mean += t.number(i, "inversion_iterations_mean");
+    const double im = t.number(i, "inversion_iterations_max");
+    r.iterations_max = std::isnan(r.iterations_max) ? im : std::max(r.iterations_max, im);
+    finals.push_back(t.number(i, "final_mu"));
+    const double st = t.number(i, "settle_time");
+    if (std::isfinite(st)) {
+      ++r.settled;
+      settles.push_back(st);
+    }
+  }
+  if (r.ok) {
+    for (double* x : {&r.cost_mu, &r.peak_mu, &r.cost_thrust, &r.iterations_mean}) *x /= double(r.ok);
+    r.final_mu_median = median_of(finals);
+    r.final_mu_max = *std::max_element(finals.begin(), finals.end());
+    r.settle_median = median_of(settles);
+  } else {
+    r.cost_mu = r.peak_mu = r.cost_thrust = r.iterations_mean = NAN;
+  }
+  return r;
+}
+
+ReproduceResult reproduce_chapter6(const ReproduceOptions& o) {
+  ReproduceResult res;
+  res.output_dir = o.output_dir;
+  std::ostringstream t;
+  char line[512];
+  std::vector<Override> fewer;
+  if (o.runs) fewer.push_back({"runs", std::to_string(o.runs)});
+  {
+    const std::string file = (fs::path(o.data_dir) / "scenarios" / "chapter6" / "compare.yaml").string();
+    const CampaignSpec spec = load_campaign_file(file, fewer);
+    CampaignOptions co;
+    co.output_dir = (fs::path(o.output_dir) / "compare").string();
+    co.threads = o.threads;
+    run_campaign(spec, co);
+    res.files.push_back(co.output_dir + "/runs.csv");
+    res.files.push_back(co.output_dir + "/summary.json");
+    const RunsTable runs = read_runs(co.output_dir + "/runs.csv");
+    t << "Chapter 6 comparison (" << spec.runs
+      << " paired runs per row: run i has wind i mod 3 of {still, -6 m/s Ex, 5 m/s Ey} and initial state i mod 2 "
+         "of {on the reference at rest, 3 m off moving}; means over the runs that ended ok; 40 s, dopri5 rtol = "
+         "atol = 1e-8; cylinder vehicle m = 2 kg, first-order drag in the plant)\n";
+    std::string reference;
+    for (const auto& v : spec.controllers) {
+      const std::string ref = v.label.substr(0, v.label.find('/'));
+      const std::string method = v.label.substr(v.label.find('/') + 1);
+      if (ref != reference) {
+        reference = ref;
+        t << "\nreference " << ref << (ref == "speed-step" ? " (the step starts at 10 s)" : "") << "\n";
+        std::snprintf(line, sizeof line, "%-18s %5s %10s %10s %19s %9s %9s %11s %11s %10s\n", "controller", "ok",
+                      "int|e|dt", "max|e|", "|e(40)| med / max", "settled", "settle", "int|T-mg|", "iter mean/max",
+                      "not conv.");
+        t << line;
+      }
+      const Chapter6Row r = chapter6_row(runs, v.label);
+      std::snprintf(line, sizeof line, "%-18s %2zu/%-2zu %10s %10s %9s / %-7s %6zu/%-2zu %9s %11s %6s/%-4s %10s\n",
+                    method.c_str(), r.ok, r.runs, fmt(r.cost_mu).c_str(), fmt(r.peak_mu).c_str(),
+                    fmt(r.final_mu_median, 3).c_str(), fmt(r.final_mu_max, 3).c_str(), r.settled, r.ok,
+                    fmt(r.settle_median).c_str(), fmt(r.cost_thrust).c_str(), fmt(r.iterations_mean, 3).c_str(),
+                    fmt(r.iterations_max).c_str(), fmt(r.failures).c_str());
+      t << line;
+    }
+    t << "\n|e| = |mu - mu_r| at the control point (position and velocity error); settled: |e| < 0.1 from then on, "
+         "settle = median settle time; int|T-mg| [N s]; iter = inversion iterations per sample (numerical: Newton "
+         "iterates, approximate: passes); not conv. = samples, summed over the runs, where Newton failed\n\n";
+  }
+  {  // Still global? The Chapter 5 hard starts with the drag on, run by run
+    const std::string file = (fs::path(o.data_dir) / "scenarios" / "chapter6" / "hard_starts.yaml").string();
+    const CampaignSpec spec = load_campaign_file(file, fewer);
+    CampaignOptions co;
+    co.output_dir = (fs::path(o.output_dir) / "hard_starts").string();
+    co.threads = o.threads;
+    run_campaign(spec, co);
+    res.files.push_back(co.output_dir + "/runs.csv");
+    res.files.push_back(co.output_dir + "/summary.json");
+    const RunsTable runs = read_runs(co.output_dir + "/runs.csv");
+    const char* starts[] = {"nearly inverted", "inverted at rest", "far, moving", "high rates", "yaw spin"};
+    t << "Hard starts with the drag on (cylinder vehicle, 8 m/s wind along Ex, 40 s; |e(40)|, settle time "
+         "(|e| < 0.05 from then on), not-converged samples):\n";
+    std::snprintf(line, sizeof line, "%-18s", "start");
+    t << line;
+    for (const auto& v : spec.controllers) {
+      std::snprintf(line, sizeof line, " | %-34s", v.label.c_str());
+      t << line;
+    }
+    t << "\n";
+    const std::size_t c_run = runs.col("run"), c_label = runs.col("controller"), c_status = runs.col("status");
+    for (std::uint64_t i = 0; i < spec.runs; ++i) {
+      std::snprintf(line, sizeof line, "%-18s", i < 5 ? starts[i] : std::to_string(i).c_str());
+      t << line;
+      for (const auto& v : spec.controllers)
+        for (std::size_t k = 0; k < runs.rows.size(); ++k) {
+          if (runs.rows[k][c_run] != std::to_string(i) || runs.rows[k][c_label] != v.label) continue;
+          const std::string cell = runs.rows[k][c_status] + " " + fmt(runs.number(k, "final_mu"), 3) + ", " +
+                                   fmt(runs.number(k, "settle_time"), 3) + " s, " +
+                                   fmt(runs.number(k, "inversion_failures"), 3);
+          std::snprintf(line, sizeof line, " | %-34s", cell.c_str());
+          t << line;
+        }
+      t << "\n";
+    }
+  }
+  t << "files under " << o.output_dir << "\n";
+  res.report = t.str();
+  return res;
+}
 }  // namespace
 
 const std::vector<ReproductionInfo>& reproductions() {
@@ -442,6 +625,7 @@ ReproduceResult reproduce(const std::string& name, const ReproduceOptions& optio
   if (name == "table-3.1") return reproduce_table_3_1(o);
   if (name == "chapter4") return reproduce_chapter4(o);
   if (name == "chapter5") return reproduce_chapter5(o);
+  if (name == "chapter6") return reproduce_chapter6(o);
   if (name == "fig2.12") return reproduce_fig_2_12(o);
   std::string names;
   for (const auto& r : reproductions()) names += (names.empty() ? "" : ", ") + r.name;

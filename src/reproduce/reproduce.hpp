@@ -3,6 +3,7 @@
 // printed comparison. The same entry points serve `vtolkit reproduce` and `vtolkit.reproduce()`.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ struct ReproduceOptions {
   bool plot = false;        ///< also write PNGs (Debian python3 + matplotlib)
   unsigned threads = 0;     ///< campaigns
   std::string python;       ///< interpreter for plots; default default_python() (data_dir.hpp)
+  std::uint64_t runs = 0;   ///< campaigns that support it (chapter6): only the first `runs` runs (0: all)
 };
 
 struct ReproduceResult {

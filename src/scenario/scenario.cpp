@@ -218,6 +218,15 @@ struct NumericKey {
   NumberSetter set;
 };
 
+/// One component of model.aero's wind (no-op without an aerodynamic model: the parse assigns the
+/// wind itself, and set_scenario_number refuses the key then).
+void set_wind(Scenario& s, int i, double v) {
+  if (!s.model.aero) return;
+  auto a = std::make_shared<AeroModelConfig>(*s.model.aero);
+  a->wind[static_cast<std::size_t>(i)] = v;
+  s.model.aero = std::move(a);
+}
+
 const std::vector<NumericKey>& numeric_keys() {
   using RbState = RigidBodyInitialState;
   struct Rb {
@@ -296,6 +305,10 @@ const std::vector<NumericKey>& numeric_keys() {
       {"simulation.divergence_threshold",
        [](Scenario& s, double v) { s.simulation.options.divergence_threshold = v; }},
       {"simulation.settle_tolerance", [](Scenario& s, double v) { s.simulation.settle_tolerance = v; }},
+      // the constant wind of model.aero (campaigns sample it; a copy: the parsed model is shared)
+      {"model.aero.wind.x", [](Scenario& s, double v) { set_wind(s, 0, v); }},
+      {"model.aero.wind.y", [](Scenario& s, double v) { set_wind(s, 1, v); }},
+      {"model.aero.wind.z", [](Scenario& s, double v) { set_wind(s, 2, v); }},
   };
   return keys;
 }
@@ -659,6 +672,8 @@ std::string set_scenario_number(Scenario& s, const std::string& key, double valu
   for (const auto& k : numeric_keys())
     if (key == k.key) entry = &k;
   if (!entry) return "not a numeric scenario key";
+  if (key.rfind("model.aero.", 0) == 0 && !s.model.aero)
+    return "model.aero.type is none: there is no aerodynamic model whose " + key.substr(11) + " to set";
   const bool model_key = key.rfind("model.", 0) == 0;
   const bool state_key = key.rfind("initial_state.", 0) == 0;
   const ParamSpec* p = spec_of(key, s.model.type);
