@@ -63,10 +63,12 @@ def table_figure(path):
             vals = [mean(f"{ref}/{m}", key) for ref in refs]
             ax.bar([i + j * width for i in range(len(refs))], vals, width, label=m, color=f"C{j}")
         ax.set_yscale("log")
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi * 30)  # room for the legend above the bars
         ax.set_xticks([i + 0.4 - width / 2 for i in range(len(refs))], refs)
         ax.set_title(title)
         ax.grid(True, axis="y", which="both", alpha=0.3)
-    axes[0].legend(fontsize=8)
+    axes[0].legend(fontsize=8, ncol=3, loc="upper center")
     return fig
 
 

@@ -141,5 +141,5 @@ def test_bad_reference_and_model_keys_are_refused(key, value, message, tmp_path)
     r = run_cli("run", CH6 / "compare_template.yaml", "--set", "controller.reference.type=speed-step",
                 "--set", f"{key}={value}", "-o", out)
     assert r.returncode == 2, r.stdout
-    assert message in r.stderr and "compare_template.yaml" in r.stderr or "<command line>" in r.stderr
+    assert message in r.stderr and "<command line --set>" in r.stderr, r.stderr
     assert not out.exists()
