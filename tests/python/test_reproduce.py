@@ -8,7 +8,7 @@ import vtolkit
 
 def test_reproductions_are_listed():
     names = [r[0] for r in vtolkit.reproductions()]
-    for expected in ("fig3.4", "fig3.5", "fig3.6", "fig3.8", "fig4.2", "table-3.1", "chapter4", "chapter5"):
+    for expected in ("fig3.4", "fig3.5", "fig3.6", "fig3.8", "fig4.2", "table-3.1", "chapter4", "chapter5", "chapter6"):
         assert expected in names
 
 
