@@ -5,6 +5,7 @@
 // which gives the drag-free cascade exactly. As in cascade_registration.cpp the virtual control and
 // the attitude error are dispatched statically once per run (Boost.Mp11), the thrust law at run time.
 #include <algorithm>
+#include <filesystem>
 #include <stdexcept>
 #include <type_traits>
 
@@ -12,6 +13,7 @@
 #include <boost/mp11/list.hpp>
 
 #include "aero/aero_config.hpp"
+#include "aero/aero_model_file.hpp"
 #include "registry/cascade_parts.hpp"
 #include "registry/registry.hpp"
 #include "registry/run_loop.hpp"
@@ -93,7 +95,10 @@ auto make_aero_cascade(const Scenario& s) {
   const aero::NormalDragParams<double>& d = plant.drag;
   k.aero.drag = {T(d.density), T(d.viscosity), T(d.reference_area), T(d.reference_length), T(d.smoothing_speed),
                  d.reynolds};
-  k.aero.coefficient = Coefficient{ControllerAeroCoefficient{plant.coefficient, cc.number("aero_model_scale")}};
+  AnyAeroCoefficient model = plant.coefficient;
+  if (const std::string& file = cc.text("aero_model_file"); !file.empty())  // validated by finalize
+    model.model = std::make_shared<const AppRbfNetwork>(load_rbf_model_file(file));
+  k.aero.coefficient = Coefficient{ControllerAeroCoefficient{model, cc.number("aero_model_scale")}};
   k.wind = plant.wind.template cast<T>();
   k.method = cc.text("inversion") == "approximate" ? AeroInversionMethod::approximate : AeroInversionMethod::numerical;
   k.passes = int(cc.number("passes"));
@@ -215,7 +220,28 @@ ControllerEntry aero_cascade_entry() {
   e.params.push_back(num("aero_model_scale", "1", "-",
                           "factor on the controller's normal-force coefficient CN against the plant's "
                           "(1: exact knowledge; 0.8, 1.2: model mismatch)", 0.0, false, 10.0));
-  e.finalize = cascade.finalize;  // b0 < g, the 3D deflection, the reference keys
+  e.params.push_back(text("aero_model_file",
+                           "an RBF model file (`vtolkit aero fit -o`; relative to the scenario file) whose "
+                           "CN the controller inverts instead of the plant's model.aero coefficient (model "
+                           "mismatch; needs model.aero); empty: the plant's"));
+  e.finalize = [cascade_finalize = cascade.finalize](Scenario& sc, const std::vector<std::string>& given,
+                                                     const FailAt& fail) {
+    cascade_finalize(sc, given, fail);  // b0 < g, the 3D deflection, the reference keys
+    const std::string file = sc.controller.text("aero_model_file");
+    if (file.empty()) return;
+    if (!sc.model.aero) fail("aero_model_file", "needs a model.aero (the file replaces the plant's coefficient model)");
+    namespace fs = std::filesystem;
+    fs::path p(file);
+    std::error_code ec;
+    if (p.is_relative() && fs::is_regular_file(sc.source, ec)) p = fs::path(sc.source).parent_path() / p;
+    if (!fs::is_regular_file(p, ec)) fail("aero_model_file", "cannot open the aero model file " + p.string());
+    try {
+      (void)load_rbf_model_file(p.string());
+    } catch (const std::exception& err) {
+      fail("aero_model_file", err.what());
+    }
+    sc.controller.values["aero_model_file"].text = p.string();  // resolved once: campaigns copy the scenario
+  };
   e.diagnostic_columns = columns;
   using Reduce = RunQuantitySpec::Reduce;
   e.run_quantities = {

@@ -59,7 +59,7 @@ def test_the_table_is_the_runs_csv_recomputed(reproduced):
     out, stdout = reproduced
     runs = read_runs(out / "compare" / "runs.csv")
     rows = table_rows(stdout)
-    assert len(rows) == 20, stdout
+    assert len(rows) == 24, stdout
     for (ref, method), cells in rows.items():
         mine = [r for r in runs if r["controller"] == f"{ref}/{method}"]
         assert len(mine) == 2
@@ -92,6 +92,11 @@ def test_aero_inverse_tracks_closer_than_the_drag_free_cascade(reproduced):
             assert num(num_["inversion_failures"]) == 0
             # the drag-free row has no model: no iterations
             assert num(free["inversion_iterations_max"]) == 0
+        # the RBF row inverts the noisy network, not the plant's model: a standing error appears
+        # where the exact model leaves none (constant velocity: 1e-8)
+        for run in ("0", "1"):
+            if ref == "velocity":
+                assert num(by[("velocity/numerical-RBF", run)]["final_mu"]) > 1e3 * num(by[("velocity/numerical", run)]["final_mu"])
 
 
 def test_run_quantities_are_the_diagnostic_columns_reduced(reproduced, tmp_path):
@@ -135,6 +140,7 @@ def test_hard_starts_are_reported_run_by_run(reproduced):
     ("controller.reference.radius", "2", "does not apply to reference.type speed-step"),
     ("controller.reference.ramp", "0", "reference.ramp"),
     ("controller.aero_model_scale", "-1", "aero_model_scale"),
+    ("controller.aero_model_file", "nope.yaml", "cannot open the aero model file"),
 ])
 def test_bad_reference_and_model_keys_are_refused(key, value, message, tmp_path):
     out = tmp_path / "x.csv"
