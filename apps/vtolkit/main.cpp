@@ -1,7 +1,7 @@
 // vtolkit command-line tool.
 //   vtolkit run SCENARIO.yaml [--set key.path=value]... [-o out.csv] [--summary out.json]
 //   vtolkit mc CAMPAIGN.yaml [--set key=value]... [--output-dir DIR] [--threads N] [--resume]
-//   vtolkit reproduce NAME [--output-dir DIR] [--plot] [--threads N]
+//   vtolkit reproduce NAME [--output-dir DIR] [--plot] [--threads N] [--runs N]
 //   vtolkit list
 //   vtolkit aero fit DATA.csv [--centres NxM] [--ridge R] [-o model.yaml] (apps/vtolkit/aero_command.cpp)
 // Exit status: 0 success; 2 bad input (file:line:col: key: message on stderr, nothing written);
