@@ -4,7 +4,10 @@
 // law, the 6DOF reference and virtual control. One definition for both registrations.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <map>
+#include <vector>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -12,6 +15,8 @@
 #include <boost/mp11/algorithm.hpp>
 #include <boost/mp11/list.hpp>
 
+#include "registry/parameters.hpp"
+#include "registry/registry.hpp"
 #include "scenario/scenario.hpp"
 #include "vtolkit/control/any_thrust_law.hpp"
 #include "vtolkit/control/any_virtual_control.hpp"
@@ -127,5 +132,46 @@ VC make_virtual6(const ControllerConfig& c, double gravity) {
   return v;
 }
 
+
+
+/// The keys of the 6DOF reference lambda_r(t) (ReferenceTrajectory, make_reference): shared by the
+/// cascade registrations (the control point follows it) and the 6DOF baselines (the CG follows it).
+inline std::vector<ParamSpec> reference_params() {
+  using namespace param;
+  return {choice("reference.type", "constant", {"constant", "step", "helix"},
+                 "6DOF reference lambda_r(t) (cascade: of the control point; baselines: of the CG): "
+                 "position | position, then `to` from `time` | centre + radius (cos, sin)(rate t + phase) "
+                 "+ climb t Ez"),
+          num("reference.position.x", "0", "m", "6DOF reference: constant / step-before x"),
+          num("reference.position.y", "0", "m", "6DOF reference: constant / step-before y"),
+          num("reference.position.z", "0", "m", "6DOF reference: constant / step-before z"),
+          num("reference.to.x", "0", "m", "6DOF step reference: x from `time` on"),
+          num("reference.to.y", "0", "m", "6DOF step reference: y from `time` on"),
+          num("reference.to.z", "0", "m", "6DOF step reference: z from `time` on"),
+          nonnegative("reference.time", "1.0", "s", "6DOF step reference: step time"),
+          num("reference.centre.x", "0", "m", "6DOF helix: centre x"),
+          num("reference.centre.y", "0", "m", "6DOF helix: centre y"),
+          num("reference.centre.z", "0", "m", "6DOF helix: centre z at t = 0"),
+          nonnegative("reference.radius", "1.0", "m", "6DOF helix: radius"),
+          num("reference.rate", "0.5", "rad/s", "6DOF helix: angular rate"),
+          num("reference.phase", "0", "rad", "6DOF helix: phase at t = 0"),
+          num("reference.climb", "0", "m/s", "6DOF helix: vertical speed (0 = circle)")};
+}
+
+/// Refuses a reference key that the chosen reference.type does not read.
+inline void check_reference_keys(const ControllerConfig& c, const std::vector<std::string>& given, const FailAt& fail) {
+  auto has = [&](const std::string& k) { return std::find(given.begin(), given.end(), k) != given.end(); };
+  const std::map<std::string, std::vector<std::string>> only = {
+      {"constant", {"reference.to.x", "reference.to.y", "reference.to.z", "reference.time", "reference.centre.x",
+                    "reference.centre.y", "reference.centre.z", "reference.radius", "reference.rate",
+                    "reference.phase", "reference.climb"}},
+      {"step", {"reference.centre.x", "reference.centre.y", "reference.centre.z", "reference.radius",
+                "reference.rate", "reference.phase", "reference.climb"}},
+      {"helix", {"reference.position.x", "reference.position.y", "reference.position.z", "reference.to.x",
+                 "reference.to.y", "reference.to.z", "reference.time"}}};
+  const std::string& kind = c.text("reference.type");
+  for (const auto& k : only.at(kind))
+    if (has(k)) fail(k, "does not apply to reference.type " + kind);
+}
 
 }  // namespace vtolkit::app::cascade_parts

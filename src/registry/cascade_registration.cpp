@@ -231,17 +231,7 @@ void finalize(Scenario& sc, const std::vector<std::string>& given, const FailAt&
   if (!is_rigid_body_model(sc.model.type)) return;
   if (c.text("deflection") == "thesis-raw")
     fail("deflection", "thesis-raw is the 2D law (4.45); the 3D h2 is continuous: expected one of: thesis, none");
-  const std::map<std::string, std::vector<std::string>> only = {
-      {"constant", {"reference.to.x", "reference.to.y", "reference.to.z", "reference.time", "reference.centre.x",
-                    "reference.centre.y", "reference.centre.z", "reference.radius", "reference.rate",
-                    "reference.phase", "reference.climb"}},
-      {"step", {"reference.centre.x", "reference.centre.y", "reference.centre.z", "reference.radius",
-                "reference.rate", "reference.phase", "reference.climb"}},
-      {"helix", {"reference.position.x", "reference.position.y", "reference.position.z", "reference.to.x",
-                 "reference.to.y", "reference.to.z", "reference.time"}}};
-  const std::string& kind = c.text("reference.type");
-  for (const auto& k : only.at(kind))
-    if (has(k)) fail(k, "does not apply to reference.type " + kind);
+  cascade_parts::check_reference_keys(c, given, fail);
 }
 
 }  // namespace
@@ -310,24 +300,9 @@ choice("thrust_law", "modified-nonnegative",
         only_for(choice("attitude_error", "sphere", {"angles", "sphere"},
                "6DOF: roll/pitch errors with exact linear dynamics (singular at pitch +-pi/2) | "
                "geometric error on S^2, V' = -d2 |e_w|^2 (docs/chapter5.md)"), k6dof),
-        only_for(nonnegative("yaw_damping", "0.02", "N m s", "6DOF: k of tau_z = -k wz (2.45)"), k6dof),
-        only_for(choice("reference.type", "constant", {"constant", "step", "helix"},
-               "6DOF reference lambda_r(t) of the control point: position | position, then `to` "
-               "from `time` | centre + radius (cos, sin)(rate t + phase) + climb t Ez"), k6dof),
-        only_for(num("reference.position.x", "0", "m", "6DOF reference: constant / step-before x"), k6dof),
-        only_for(num("reference.position.y", "0", "m", "6DOF reference: constant / step-before y"), k6dof),
-        only_for(num("reference.position.z", "0", "m", "6DOF reference: constant / step-before z"), k6dof),
-        only_for(num("reference.to.x", "0", "m", "6DOF step reference: x from `time` on"), k6dof),
-        only_for(num("reference.to.y", "0", "m", "6DOF step reference: y from `time` on"), k6dof),
-        only_for(num("reference.to.z", "0", "m", "6DOF step reference: z from `time` on"), k6dof),
-        only_for(nonnegative("reference.time", "1.0", "s", "6DOF step reference: step time"), k6dof),
-        only_for(num("reference.centre.x", "0", "m", "6DOF helix: centre x"), k6dof),
-        only_for(num("reference.centre.y", "0", "m", "6DOF helix: centre y"), k6dof),
-        only_for(num("reference.centre.z", "0", "m", "6DOF helix: centre z at t = 0"), k6dof),
-        only_for(nonnegative("reference.radius", "1.0", "m", "6DOF helix: radius"), k6dof),
-        only_for(num("reference.rate", "0.5", "rad/s", "6DOF helix: angular rate"), k6dof),
-        only_for(num("reference.phase", "0", "rad", "6DOF helix: phase at t = 0"), k6dof),
-        only_for(num("reference.climb", "0", "m/s", "6DOF helix: vertical speed (0 = circle)"), k6dof)};
+        only_for(nonnegative("yaw_damping", "0.02", "N m s", "6DOF: k of tau_z = -k wz (2.45)"), k6dof)};
+  for (ParamSpec& p : cascade_parts::reference_params()) e.params.push_back(only_for(std::move(p), k6dof));
+
   e.finalize = finalize;
   e.diagnostic_columns = [](const Scenario& s) { return is_rigid_body_model(s.model.type) ? columns6(s) : columns2(s); };
   e.run = [](const Scenario& s, bool record, const RowSink* sink) {

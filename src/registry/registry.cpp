@@ -12,10 +12,13 @@ ControllerEntry cascade_entry();                 // cascade_registration.cpp: Ch
 ControllerEntry feedback_linearisation_entry();  // feedback_linearisation_registration.cpp: section 2.4
 ControllerEntry hover_pd_entry();                // hover_pd_registration.cpp: a small linear hover law
 ControllerEntry aero_cascade_entry();            // aero_cascade_registration.cpp: Chapter 6
+ControllerEntry geometric_se3_entry();           // geometric_se3_registration.cpp: Lee et al. 2010 (baseline)
+ControllerEntry lqr_hover_entry();               // lqr_hover_registration.cpp: LQR about hover (baseline)
 
 const std::vector<ControllerEntry>& controller_registry() {
   static const std::vector<ControllerEntry> entries = {cascade_entry(), feedback_linearisation_entry(),
-                                                       hover_pd_entry(), aero_cascade_entry()};
+                                                       hover_pd_entry(), aero_cascade_entry(),
+                                                       geometric_se3_entry(), lqr_hover_entry()};
   return entries;
 }
 
