@@ -125,7 +125,7 @@ struct LqrDesign {
 };
 template <int N, int M>
 LqrDesign<N, M> lqr_design(const Linearisation<N, M>& l, const Eigen::Matrix<double, N, 1>& q_diag,
-                           const Eigen::Matrix<double, M, 1>& r_diag) noexcept {
+                           const Eigen::Matrix<double, M, 1>& r_diag) {
   LqrDesign<N, M> d;
   const Eigen::Matrix<double, M, M> R = r_diag.asDiagonal();
   d.care = solve_continuous_are<N, M>(l.A, l.B, Eigen::Matrix<double, N, N>(q_diag.asDiagonal()), R);

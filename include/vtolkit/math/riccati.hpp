@@ -13,7 +13,8 @@
 // exists ((A, B) stabilisable, (A, Q) detectable). The residual is returned and checked; the
 // tests compare P with SciPy's solve_continuous_are. Written by hand because no packaged C++
 // library of the toolchain solves it (SLICOT is Fortran and not packaged here).
-// Fixed-size Eigen matrices throughout: no heap; a design-time computation in double.
+// A design-time computation in double (dynamic-size Eigen inside, so it allocates); the laws
+// that use its gain (control/lqr_hover.hpp) do not.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -35,53 +36,64 @@ struct CareSolution {
   bool converged = false;  ///< iteration converged, P finite, residual < 1e-8, A - G P Hurwitz
 };
 
-template <int N, int M>
-CareSolution<N> solve_continuous_are(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N, M>& B,
-                                     const Eigen::Matrix<double, N, N>& Q, const Eigen::Matrix<double, M, M>& R,
-                                     int max_iterations = 100) noexcept {
+/// The sign-function solution on dynamic-size matrices (one instantiation for every size: the
+/// fixed-size 2n x 2n factorisations cost minutes of compile time at -O3 and buy nothing here).
+/// Allocates: a design-time computation, never on the control path.
+inline bool solve_continuous_are_dynamic(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                                         const Eigen::MatrixXd& R, int max_iterations, Eigen::MatrixXd& P,
+                                         double& residual, int& iterations) {
   using std::abs;
   using std::exp;
   using std::log;
-  using MatN = Eigen::Matrix<double, N, N>;
-  using Mat2N = Eigen::Matrix<double, 2 * N, 2 * N>;
-  CareSolution<N> out;
-  const MatN G = B * R.llt().solve(B.transpose());
-  Mat2N Z;
+  const Eigen::Index n = A.rows();
+  const Eigen::MatrixXd G = B * R.llt().solve(B.transpose());
+  Eigen::MatrixXd Z(2 * n, 2 * n);
   Z << A, -G, -Q, -A.transpose();
   bool converged = false;
   for (int k = 0; k < max_iterations; ++k) {
-    const Eigen::PartialPivLU<Mat2N> lu(Z);
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Z);
     double logdet = 0;
-    for (int i = 0; i < 2 * N; ++i) logdet += log(abs(lu.matrixLU()(i, i)));
-    const double c = converged ? 1.0 : exp(logdet / (2 * N));
-    const Mat2N next = (Z / c + c * lu.inverse()) * 0.5;
-    const double change = (next - Z).template lpNorm<1>(), size = next.template lpNorm<1>();
+    for (Eigen::Index i = 0; i < 2 * n; ++i) logdet += log(abs(lu.matrixLU()(i, i)));
+    const double c = converged ? 1.0 : exp(logdet / double(2 * n));
+    const Eigen::MatrixXd next = (Z / c + c * lu.inverse()) * 0.5;
+    const double change = (next - Z).lpNorm<1>(), size = next.lpNorm<1>();
     Z = next;
-    out.iterations = k + 1;
-    if (!std::isfinite(change)) return out;
+    iterations = k + 1;
+    if (!std::isfinite(change)) return false;
     if (converged) break;  // one unscaled step after convergence
     if (change <= 1e-12 * size) converged = true;
   }
-  if (!converged) return out;
-  Eigen::Matrix<double, 2 * N, N> lhs, rhs;
-  lhs << Z.template topRightCorner<N, N>(), Z.template bottomRightCorner<N, N>() + MatN::Identity();
-  rhs << -(Z.template topLeftCorner<N, N>() + MatN::Identity()), -Z.template bottomLeftCorner<N, N>();
-  const MatN P = lhs.colPivHouseholderQr().solve(rhs);
-  out.P = (P + P.transpose()) * 0.5;
-  const MatN res = A.transpose() * out.P + out.P * A - out.P * G * out.P + Q;
-  out.residual = res.norm() / std::max(1.0, Q.norm());
-  const auto eig = (A - G * out.P).eigenvalues();
+  if (!converged) return false;
+  Eigen::MatrixXd lhs(2 * n, n), rhs(2 * n, n);
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  lhs << Z.topRightCorner(n, n), Z.bottomRightCorner(n, n) + I;
+  rhs << -(Z.topLeftCorner(n, n) + I), -Z.bottomLeftCorner(n, n);
+  const Eigen::MatrixXd X = lhs.colPivHouseholderQr().solve(rhs);
+  P = (X + X.transpose()) * 0.5;
+  const Eigen::MatrixXd res = A.transpose() * P + P * A - P * G * P + Q;
+  residual = res.norm() / std::max(1.0, Q.norm());
+  const Eigen::VectorXcd eig = Eigen::MatrixXd(A - G * P).eigenvalues();
   bool hurwitz = true;
-  for (int i = 0; i < N; ++i) hurwitz = hurwitz && eig[i].real() < 0;
-  out.converged = out.P.allFinite() && out.residual < 1e-8 && hurwitz;
+  for (Eigen::Index i = 0; i < n; ++i) hurwitz = hurwitz && eig[i].real() < 0;
+  return P.allFinite() && residual < 1e-8 && hurwitz;
+}
+
+template <int N, int M>
+CareSolution<N> solve_continuous_are(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N, M>& B,
+                                     const Eigen::Matrix<double, N, N>& Q, const Eigen::Matrix<double, M, M>& R,
+                                     int max_iterations = 100) {
+  CareSolution<N> out;
+  Eigen::MatrixXd P;
+  out.converged = solve_continuous_are_dynamic(A, B, Q, R, max_iterations, P, out.residual, out.iterations);
+  if (P.rows() == N && P.cols() == N) out.P = P;
   return out;
 }
 
 /// The LQR gain K = R^-1 B^T P of u = -K x.
 template <int N, int M>
 Eigen::Matrix<double, M, N> lqr_gain(const Eigen::Matrix<double, N, M>& B, const Eigen::Matrix<double, M, M>& R,
-                                     const Eigen::Matrix<double, N, N>& P) noexcept {
-  return R.llt().solve(B.transpose() * P);
+                                     const Eigen::Matrix<double, N, N>& P) {
+  return Eigen::MatrixXd(Eigen::MatrixXd(R).llt().solve(Eigen::MatrixXd(B.transpose() * P)));
 }
 
 }  // namespace vtolkit
