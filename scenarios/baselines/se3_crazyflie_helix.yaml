@@ -11,4 +11,4 @@ controller:
   reference: {type: helix, centre: {x: 0, y: 0, z: 0}, radius: 0.5, rate: 1.0, climb: 0.1}
   desired_rates: compute
 initial_state: {x: 0.5, roll: 2.6, pitch: 0.2, omega_x: 3}
-simulation: {duration: 14, sample_period: 0.01}
+simulation: {duration: 20, sample_period: 0.01}

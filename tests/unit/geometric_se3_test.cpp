@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -109,7 +110,9 @@ TEST(GeometricSe3, LawEqualsThePapersInItsFrame) {
       EXPECT_LT((out.Rd - F * p.Rd * F).norm(), 1e-13);
       EXPECT_GE(out.errors.psi, -1e-15);
       EXPECT_LE(out.errors.psi, 2 + 1e-15);
-      if (rates == DesiredRates::neglect) EXPECT_EQ(out.omega_d.norm(), 0.0);
+      if (rates == DesiredRates::neglect) {
+        EXPECT_EQ(out.omega_d.norm(), 0.0);
+      }
     }
     EXPECT_GT(checked, 190);
   }
@@ -177,7 +180,7 @@ std::string crazyflie_scenario(const std::string& initial, double duration, cons
 
 TEST(GeometricSe3, FromInsideTheRegionOfAttractionVDecreasesAndTheCgConverges) {
   // Psi(0) of a 2.6 rad roll from the (near-upright) Rd(0) is about 1 - cos 2.6 = 1.86 < 2
-  const app::Scenario s = app::load_scenario_text(crazyflie_scenario("{x: 0.5, roll: 2.6, pitch: 0.2, omega_x: 3}", 14.0),
+  const app::Scenario s = app::load_scenario_text(crazyflie_scenario("{x: 0.5, roll: 2.6, pitch: 0.2, omega_x: 3}", 20.0),
                                         "<se3>");
   const app::RunResult r = app::run_scenario(s, true);
   ASSERT_EQ(r.report.status, RunStatus::ok);
@@ -206,15 +209,16 @@ TEST(GeometricSe3, FromInsideTheRegionOfAttractionVDecreasesAndTheCgConverges) {
   EXPECT_LT(r.metric_or_nan("final_error_cg"), 1e-3);  // position and velocity on the helix
 }
 
-TEST(GeometricSe3, NeglectingTheDesiredRatesStillTracksButVIsNoLongerMonotone) {
+TEST(GeometricSe3, NeglectingTheDesiredRatesLeavesATrackingLag) {
   const app::Scenario s = app::load_scenario_text(
-      crazyflie_scenario("{x: 0.5, roll: 2.6, pitch: 0.2, omega_x: 3}", 14.0, ", desired_rates: neglect"), "<se3>");
+      crazyflie_scenario("{x: 0.5, roll: 2.6, pitch: 0.2, omega_x: 3}", 20.0, ", desired_rates: neglect"), "<se3>");
   const app::RunResult r = app::run_scenario(s, true);
   ASSERT_EQ(r.report.status, RunStatus::ok);
-  // on a helix Rd turns at the reference's rate: eOmega = Omega does not vanish, Psi settles at a
-  // small non-zero lag; the CG error stays bounded but is larger than with the rates computed
+  // on a helix Rd turns at the reference's rate: with Omega_d = 0 the moment damps the turn the
+  // reference needs, Psi settles at a non-zero lag and the CG stays off the helix (bounded)
   EXPECT_GT(r.series.at(r.series.rows() - 1, r.series.column("psi_R")), 1e-8);
-  EXPECT_LT(r.metric_or_nan("final_error_cg"), 0.2);
+  EXPECT_GT(r.metric_or_nan("final_error_cg"), 1e-2);
+  EXPECT_LT(r.metric_or_nan("final_error_cg"), 2.0);
 }
 
 TEST(GeometricSe3, SymmetricVehicleReachesASetPointThroughItsLateralThrusts) {

@@ -192,7 +192,7 @@ struct Vtol6LqrHover {
   using Memory = NoMemory<S>;
   using Output = Vtol6LqrOutput<S>;
 
-  S hover_thrust{9.81};                            ///< m g [N]
+  S hover_thrust = S(9.81);                          ///< m g [N]
   Vec3<S> target = Vec3<S>::Zero();                ///< x_r [m]
   S yaw{0};                                        ///< heading of the hover attitude [rad]
   Eigen::Matrix<S, 4, 12> K = Eigen::Matrix<S, 4, 12>::Zero();
