@@ -1,5 +1,6 @@
 """vtolkit.Controller: any registered controller of a scenario, one evaluation at a time."""
 
+import os
 from collections.abc import Mapping
 
 import numpy as np
@@ -26,13 +27,20 @@ def _quaternion_from_euler(roll, pitch, yaw):
     return mul(mul(axis(roll, 0), axis(pitch, 1)), axis(yaw, 2))
 
 
+def _controller_models():
+    """{controller type: the model types it runs on}, from the registry."""
+    from . import components
+    return {c["name"]: list(c["models"]) for c in components() if c["section"] == "controller"}
+
+
 class Controller:
     """Any registered controller of a scenario (``vtolkit list`` names them), one evaluation at a
     time: the object ``vtolkit run`` integrates, built by the registry from the same parameters.
 
     ``Controller(scenario)`` takes the controller and model of a scenario (a path, YAML text or a
     dict with the sections); ``Controller(controller_dict, model=model_dict)`` takes the sections
-    alone (``type`` defaults to ``cascade`` / ``pvtol``). Overrides are keyword arguments with full
+    alone (``type`` defaults to ``cascade`` / ``pvtol``); ``Controller("se3-geometric")`` takes a
+    registered type with its defaults, on the first model it supports unless ``model`` is given. Overrides are keyword arguments with full
     dotted keys, as in ``simulate``: ``Controller(path, **{"controller.thrust_law": "modified"})``.
 
     States are at the centre of gravity in ``state_names`` order (a dict or an array): the PVTOL's
@@ -45,6 +53,12 @@ class Controller:
     """
 
     def __init__(self, scenario=None, model=None, **overrides):
+        if isinstance(scenario, str) and not os.path.exists(scenario):
+            plants = _controller_models().get(scenario)
+            if plants is not None:  # a registered type: Controller("se3-geometric"), on its first model
+                scenario = {"type": scenario}
+                if model is None:
+                    model = {"type": plants[0]}
         self._core = load("Controller", scenario, {"model": model}, "controller", overrides)
         self.state_names = tuple(self._core.state_names)
         self.input_names = tuple(self._core.input_names)

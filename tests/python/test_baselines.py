@@ -122,3 +122,17 @@ def test_se3_geometric_is_a_registered_controller():
     # at rest, displaced 0.1 m: thrust = (m g - kx ex . 0 ...) . r3 with kx = 16 m / 4.34
     assert ctrl.config["controller"]["gains"]["kx"] == pytest.approx(16 * 0.03 / 4.34)
     assert 0 < out["psi_R"] < 2
+
+
+@pytest.mark.parametrize("name, model", [("se3-geometric", "vtol6"), ("lqr-hover", "pvtol"),
+                                         ("approximate-linearisation", "pvtol")])
+def test_a_baseline_by_its_name(name, model):
+    ctrl = vtolkit.Controller(name)
+    assert ctrl.config["controller"]["type"] == name
+    assert ctrl.config["model"]["type"] == model
+    out = ctrl.compute(np.zeros(len(ctrl.state_names)) if model == "pvtol" else {"x": 0.1})
+    assert out["finite"] and not out["singular"]
+    # a model given explicitly wins; overrides reach the controller
+    sym = vtolkit.Controller("se3-geometric", model={"type": "symmetric-vtol"}, **{"controller.gains.kx": 2.5})
+    assert sym.config["model"]["type"] == "symmetric-vtol"
+    assert sym.config["controller"]["gains"]["kx"] == 2.5
