@@ -5,7 +5,7 @@
 // (Roberts 1971; Gardiner and Laub 1986), by Newton's iteration Z <- (Z / c + c Z^-1) / 2 with
 // Byers' determinant scaling c = |det Z|^(1/2n). H [I; P] = [I; P] (A - G P) with A - G P
 // Hurwitz, so sign(H) [I; P] = -[I; P]: with W = sign(H),
-//   [W12; W22 + I] P = -[W11 + I; W21]      (solved in the least-squares sense by QR)
+//   [W12; W22 + I] P = -[W11 + I; W21]      (its first block row solved by LU, Roberts' formula)
 // Why this and not the ordered Schur form: Eigen has a real Schur decomposition but no reordering
 // of it, which the Schur method needs; the sign iteration needs only LU factorisations, is
 // backward stable enough for the small, well-conditioned hover designs here, and converges
@@ -19,9 +19,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <Eigen/QR>
 
 #include <algorithm>
 #include <cmath>
@@ -33,7 +31,7 @@ struct CareSolution {
   Eigen::Matrix<double, N, N> P = Eigen::Matrix<double, N, N>::Zero();
   double residual = 0;  ///< |A^T P + P A - P G P + Q|_F / max(1, |Q|_F)
   int iterations = 0;   ///< sign-function iterations
-  bool converged = false;  ///< iteration converged, P finite, residual < 1e-8, A - G P Hurwitz
+  bool converged = false;  ///< iteration converged, P finite, residual < 1e-8, P > 0 (Hurwitz for Q > 0)
 };
 
 /// The sign-function solution on dynamic-size matrices (one instantiation for every size: the
@@ -64,18 +62,17 @@ inline bool solve_continuous_are_dynamic(const Eigen::MatrixXd& A, const Eigen::
     if (change <= 1e-12 * size) converged = true;
   }
   if (!converged) return false;
-  Eigen::MatrixXd lhs(2 * n, n), rhs(2 * n, n);
+  // W11 + I + W12 P = 0 (the first block row; Roberts' formula), by the LU type already used
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-  lhs << Z.topRightCorner(n, n), Z.bottomRightCorner(n, n) + I;
-  rhs << -(Z.topLeftCorner(n, n) + I), -Z.bottomLeftCorner(n, n);
-  const Eigen::MatrixXd X = lhs.colPivHouseholderQr().solve(rhs);
+  const Eigen::MatrixXd X = Eigen::PartialPivLU<Eigen::MatrixXd>(Z.topRightCorner(n, n)).solve(
+      Eigen::MatrixXd(-(Z.topLeftCorner(n, n) + I)));
   P = (X + X.transpose()) * 0.5;
   const Eigen::MatrixXd res = A.transpose() * P + P * A - P * G * P + Q;
   residual = res.norm() / std::max(1.0, Q.norm());
-  const Eigen::VectorXcd eig = Eigen::MatrixXd(A - G * P).eigenvalues();
-  bool hurwitz = true;
-  for (Eigen::Index i = 0; i < n; ++i) hurwitz = hurwitz && eig[i].real() < 0;
-  return P.allFinite() && residual < 1e-8 && hurwitz;
+  // P > 0 (Cholesky) with the residual small: (A - G P)^T P + P (A - G P) = -(Q + P G P) < 0 for
+  // Q > 0, so V = x^T P x proves A - G P Hurwitz (Lyapunov) without an eigenvalue solver
+  const bool positive = Eigen::LLT<Eigen::MatrixXd>(P).info() == Eigen::Success;
+  return P.allFinite() && residual < 1e-8 && positive;
 }
 
 template <int N, int M>
