@@ -4,7 +4,10 @@
 // law, the 6DOF reference and virtual control. One definition for both registrations.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <map>
+#include <vector>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -12,6 +15,8 @@
 #include <boost/mp11/algorithm.hpp>
 #include <boost/mp11/list.hpp>
 
+#include "registry/parameters.hpp"
+#include "registry/registry.hpp"
 #include "scenario/scenario.hpp"
 #include "vtolkit/control/any_thrust_law.hpp"
 #include "vtolkit/control/any_virtual_control.hpp"
@@ -135,5 +140,69 @@ VC make_virtual6(const ControllerConfig& c, double gravity) {
   return v;
 }
 
+
+
+/// The keys of the 6DOF reference lambda_r(t) (ReferenceTrajectory, make_reference): shared by the
+/// cascade registrations (the control point follows it) and the 6DOF baselines (the CG follows it).
+inline std::vector<ParamSpec> reference_params() {
+  using namespace param;
+  return {choice("reference.type", "constant", {"constant", "step", "helix", "figure-eight", "velocity", "speed-step"},
+                 "6DOF reference lambda_r(t) (cascade: of the control point; baselines: of the CG): "
+                 "position | position, then `to` from `time` | centre + radius (cos, sin)(rate t + phase) "
+                 "+ climb t Ez | the lemniscate of Gerono centre + radius (sin th, sin(2 th)/2) + climb t Ez, "
+                 "th = rate t + phase | position + velocity t | velocity, then velocity_to from time + ramp, "
+                 "a C^4 septic smoothstep in between (include/vtolkit/control/reference_trajectory.hpp)"),
+          num("reference.position.x", "0", "m", "6DOF reference: constant / step-before x"),
+          num("reference.position.y", "0", "m", "6DOF reference: constant / step-before y"),
+          num("reference.position.z", "0", "m", "6DOF reference: constant / step-before z"),
+          num("reference.to.x", "0", "m", "6DOF step reference: x from `time` on"),
+          num("reference.to.y", "0", "m", "6DOF step reference: y from `time` on"),
+          num("reference.to.z", "0", "m", "6DOF step reference: z from `time` on"),
+          nonnegative("reference.time", "1.0", "s", "6DOF step reference: step time"),
+          num("reference.centre.x", "0", "m", "6DOF helix: centre x"),
+          num("reference.centre.y", "0", "m", "6DOF helix: centre y"),
+          num("reference.centre.z", "0", "m", "6DOF helix: centre z at t = 0"),
+          nonnegative("reference.radius", "1.0", "m", "6DOF helix: radius"),
+          num("reference.rate", "0.5", "rad/s", "6DOF helix: angular rate"),
+          num("reference.phase", "0", "rad", "6DOF helix: phase at t = 0"),
+          num("reference.climb", "0", "m/s", "6DOF helix, figure-eight: vertical speed (0 = level)"),
+          num("reference.velocity.x", "0", "m/s", "6DOF velocity / speed-step (before `time`) reference: x"),
+          num("reference.velocity.y", "0", "m/s", "6DOF velocity / speed-step (before `time`) reference: y"),
+          num("reference.velocity.z", "0", "m/s", "6DOF velocity / speed-step (before `time`) reference: z"),
+          num("reference.velocity_to.x", "0", "m/s", "6DOF speed-step: x velocity from time + ramp on"),
+          num("reference.velocity_to.y", "0", "m/s", "6DOF speed-step: y velocity from time + ramp on"),
+          num("reference.velocity_to.z", "0", "m/s", "6DOF speed-step: z velocity from time + ramp on"),
+          num("reference.ramp", "2.0", "s", "6DOF speed-step: duration of the velocity change", 0.0, true)};
+}
+
+/// Refuses a reference key that the chosen reference.type does not read.
+inline void check_reference_keys(const ControllerConfig& c, const std::vector<std::string>& given, const FailAt& fail) {
+  const std::vector<std::string> position = {"reference.position.x", "reference.position.y", "reference.position.z"};
+  const std::vector<std::string> curve = {"reference.centre.x", "reference.centre.y", "reference.centre.z",
+                                          "reference.radius",   "reference.rate",     "reference.phase",
+                                          "reference.climb"};
+  const std::vector<std::string> velocity = {"reference.velocity.x", "reference.velocity.y", "reference.velocity.z"};
+  auto cat = [](std::vector<std::vector<std::string>> parts) {
+    std::vector<std::string> all;
+    for (auto& p : parts) all.insert(all.end(), p.begin(), p.end());
+    return all;
+  };
+  // the reference keys each reference.type reads; any other reference.* key given is an error
+  const std::map<std::string, std::vector<std::string>> reads = {
+      {"constant", position},
+      {"step", cat({position, {"reference.to.x", "reference.to.y", "reference.to.z", "reference.time"}})},
+      {"helix", curve},
+      {"figure-eight", curve},
+      {"velocity", cat({position, velocity})},
+      {"speed-step", cat({position, velocity,
+                          {"reference.velocity_to.x", "reference.velocity_to.y", "reference.velocity_to.z",
+                           "reference.time", "reference.ramp"}})}};
+  const std::string& kind = c.text("reference.type");
+  const std::vector<std::string>& applies = reads.at(kind);
+  for (const auto& k : given)
+    if (k.rfind("reference.", 0) == 0 && k != "reference.type" &&
+        std::find(applies.begin(), applies.end(), k) == applies.end())
+      fail(k, "does not apply to reference.type " + kind);
+}
 
 }  // namespace vtolkit::app::cascade_parts
