@@ -20,6 +20,14 @@ find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+# Campaigns across MPI ranks (src/campaign/campaign_mpi.cpp, docs/cluster.md): on when an MPI is
+# found (Debian: openmpi-bin libopenmpi-dev); -DVTOLKIT_MPI=OFF builds without it.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API is used; not the deprecated C++ bindings
+find_package(MPI COMPONENTS CXX QUIET)
+option(VTOLKIT_MPI "Campaigns across MPI ranks (mpirun/srun vtolkit mc)" ${MPI_CXX_FOUND})
+if(VTOLKIT_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "VTOLKIT_MPI=ON but no MPI was found (Debian: openmpi-bin libopenmpi-dev)")
+endif()
 
 add_library(vtolkit_warnings INTERFACE)
 target_compile_options(vtolkit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -57,6 +65,7 @@ target_link_libraries(vtolkit_sim INTERFACE vtolkit_core Boost::boost)
 
 # Compiled, non-real-time parts: scenario parsing, registry, runs, output.
 file(GLOB VTOLKIT_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
+list(FILTER VTOLKIT_SOURCES EXCLUDE REGEX "src/campaign/campaign_mpi\\.cpp$")  # only the CLI links MPI
 add_library(vtolkit_app STATIC ${VTOLKIT_SOURCES})
 target_include_directories(vtolkit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vtolkit_app PUBLIC vtolkit_sim yaml-cpp TBB::tbb PRIVATE vtolkit_warnings ${CMAKE_DL_LIBS})
@@ -71,6 +80,11 @@ target_compile_definitions(vtolkit_app PRIVATE VTOLKIT_PYTHON_DEFAULT="${VTOLKIT
 
 add_executable(vtolkit apps/vtolkit/main.cpp apps/vtolkit/aero_command.cpp)
 target_link_libraries(vtolkit PRIVATE vtolkit_app CLI11::CLI11 vtolkit_warnings)
+if(VTOLKIT_MPI)
+  target_sources(vtolkit PRIVATE src/campaign/campaign_mpi.cpp)
+  target_link_libraries(vtolkit PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(vtolkit PRIVATE VTOLKIT_HAVE_MPI=1)
+endif()
 
 # ---- installation: find_package(vtolkit CONFIG) gives vtolkit::core and vtolkit::sim ------------
 # Components: `development` (headers, CMake package), `runtime` (the CLI, its scenarios and plot

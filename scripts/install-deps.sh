@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libboost-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   librandom123-dev libtbb-dev
+  openmpi-bin libopenmpi-dev  # campaigns across ranks (docs/cluster.md); the build works without
   pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-yaml
   # firmware: Cortex-M4F cross toolchain (C++ headers for Eigen) and the QEMU it runs under (docs/firmware.md)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm

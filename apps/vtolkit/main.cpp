@@ -30,6 +30,9 @@
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
 #include "reproduce/reproduce.hpp"
+#if VTOLKIT_HAVE_MPI
+#include "campaign/campaign_mpi.hpp"
+#endif
 
 namespace {
 
@@ -188,6 +191,63 @@ int cmd_mc(const std::string& file, const std::vector<std::string>& sets, std::s
   return 0;
 }
 
+#if VTOLKIT_HAVE_MPI
+/// `vtolkit mc` on every rank of an MPI job (campaign/campaign_mpi.hpp). Rank 0 prints what a
+/// one-process run prints; the other ranks print nothing and exit 0 (130 when they were stopped).
+int cmd_mc_mpi(const std::string& file, const std::vector<std::string>& sets, std::string out_dir,
+               unsigned threads, bool resume, const MpiSession& mpi) {
+  const bool root = mpi.rank() == 0;
+  // every rank loads the campaign; a bad one is reported once (by rank 0, or by the rank that
+  // alone failed) and ends every rank
+  std::optional<CampaignSpec> spec;
+  std::string error;
+  int code = 0;
+  try {
+    std::vector<Override> overrides;
+    for (const auto& a : sets) overrides.push_back(parse_override(a));
+    spec.emplace(load_campaign_file(file, overrides));
+  } catch (const std::exception& e) {
+    error = e.what();
+    code = kExitBadInput;
+  }
+  if (!mpi.all(code == 0)) {
+    const bool root_failed = !mpi.root_value(code == 0);
+    if (code && (root || !root_failed))
+      std::cerr << (root ? "" : "rank " + std::to_string(mpi.rank()) + ": ") << error << "\n";
+    return code;
+  }
+  if (out_dir.empty()) out_dir = "out/mc/" + spec->name;
+  CampaignOptions o;
+  o.output_dir = out_dir;
+  o.threads = threads;
+  o.resume = resume;
+  o.progress = root && isatty(STDERR_FILENO) != 0;
+  o.stop = &g_stop;
+  const MpiCampaignOutcome m = run_campaign_mpi(*spec, o, mpi);  // rank 0: setup errors throw
+  restore_default_signals();
+  if (!root) return m.interrupted ? kExitInterrupted : 0;
+  const CampaignOutcome& r = m.outcome;
+  if (!r.complete) {
+    std::cerr << file << ": interrupted after " << r.runs_done << " of " << spec->runs
+              << " runs; rows so far are in " << out_dir
+              << "/runs.csv.partial; continue with --resume (any number of ranks)\n"
+              << "  " << m.missing << "\n" << std::flush;
+    if (m.ranks_lost) mpi.abort(kExitInterrupted);  // MPI_Finalize would wait for the lost rank
+    return kExitInterrupted;
+  }
+  std::cout << spec->name << ": " << spec->runs << " runs x " << spec->controllers.size()
+            << " controllers on " << mpi.size() << " ranks";
+  if (r.runs_resumed) std::cout << " (" << r.runs_resumed << " resumed)";
+  std::cout << ", results in " << out_dir << "/{runs.csv,summary.json}\n" << r.summary_table;
+  std::cout << std::flush;
+  std::cerr << fmt(r.seconds, 3) << " s";
+  if (r.seconds > 0 && spec->runs > r.runs_resumed)
+    std::cerr << " (" << fmt(double(spec->runs - r.runs_resumed) / r.seconds, 4) << " runs/s)";
+  std::cerr << "\n";
+  return 0;
+}
+#endif
+
 int cmd_reproduce(const std::string& name, const std::string& out_dir, bool plot,
                   unsigned threads) {
   ReproduceOptions o;
@@ -336,24 +396,43 @@ int main(int argc, char** argv) {
     restore_default_signals();
     if (g_stop.load()) return kExitInterrupted;
   }
+#if VTOLKIT_HAVE_MPI
+  // under mpirun/srun: one rank of a campaign; a plain `vtolkit mc` never initialises MPI
+  std::optional<MpiSession> mpi;
+  if (mc->parsed() && started_by_mpi_launcher()) {
+    mpi.emplace(argc, argv);
+    install_stop_handlers();  // after MPI_Init, whatever handlers it installed
+  }
+  // after a rank began the campaign, an error on one rank ends the job (the others would wait)
+  auto failed = [&](int exit_code) {
+    if (mpi && mpi->size() > 1 && mpi->campaign_running()) mpi->abort(exit_code);
+    return exit_code;
+  };
+#else
+  auto failed = [](int exit_code) { return exit_code; };
+#endif
   try {
     if (run->parsed()) return cmd_run(file, sets, csv, summary, quiet);
+#if VTOLKIT_HAVE_MPI
+    if (mc->parsed() && mpi && mpi->size() > 1)
+      return cmd_mc_mpi(campaign_file, mc_sets, out_dir, threads, resume, *mpi);
+#endif
     if (list->parsed()) return cmd_list();
     if (mc->parsed()) return cmd_mc(campaign_file, mc_sets, out_dir, threads, resume);
     if (rep->parsed()) return cmd_reproduce(repro_name, repro_dir, repro_plot, repro_threads);
     if (aero.parsed()) return aero.run(argc, argv);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
-    return kExitBadInput;
+    return failed(kExitBadInput);
   } catch (const IoError& e) {
     std::cerr << "vtolkit: " << e.what() << "\n";
-    return kExitIoError;
+    return failed(kExitIoError);
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << "vtolkit: " << e.what() << "\n";
-    return kExitIoError;
+    return failed(kExitIoError);
   } catch (const std::exception& e) {
     std::cerr << "vtolkit: " << e.what() << "\n";
-    return kExitBadInput;
+    return failed(kExitBadInput);
   }
   return 0;
 }

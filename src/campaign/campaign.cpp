@@ -32,10 +32,6 @@ bool is_quaternion_key(const std::string& k) {
   return k == "initial_state.qw" || k == "initial_state.qx" || k == "initial_state.qy" ||
          k == "initial_state.qz";
 }
-struct RunRow {
-  std::string text;  ///< the CSV rows of one run (all controllers)
-};
-
 std::string csv_number(double v) { return std::isfinite(v) ? format_double(v) : std::string(); }
 
 /// The `message` column: why a run is invalid or failed, as one field that needs no CSV quoting
@@ -149,7 +145,9 @@ std::string header_line(const CampaignSpec& c) {
   return h;
 }
 
-RunRow execute_run(const CampaignSpec& c, std::uint64_t i) {
+}  // namespace
+
+std::string campaign_run_rows(const CampaignSpec& c, std::uint64_t i) {
   const std::vector<double> values = sample_run(c, i);
   const std::vector<std::string> keys = c.sampled_keys();
   std::string text;
@@ -195,8 +193,10 @@ RunRow execute_run(const CampaignSpec& c, std::uint64_t i) {
     text += "," + std::to_string(r.report.steps) + "," + std::to_string(r.report.rhs_evaluations) +
             "," + std::to_string(r.report.events) + "," + csv_message(r.report.message) + "\n";
   }
-  return {std::move(text)};
+  return text;
 }
+
+namespace {
 
 /// An exclusive flock(2) on OUTPUT_DIR/.vtolkit-mc.lock for the lifetime of the object; a second
 /// process on the same directory is refused (ConfigError) instead of interleaving its rows.
@@ -260,19 +260,53 @@ std::uint64_t recover_partial(const std::string& path, const std::string& header
   return next;
 }
 
+/// `d`, created (with its parents) if missing.
+const fs::path& created_directory(const fs::path& d) {
+  fs::create_directories(d);
+  return d;
+}
+
 }  // namespace
 
-CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  CampaignOutcome out;
-  const fs::path dir(o.output_dir);
-  fs::create_directories(dir);
+CampaignProgress::CampaignProgress(bool enabled, std::uint64_t runs, std::uint64_t start)
+    : enabled_(enabled), runs_(runs), start_(start), t_start_(std::chrono::steady_clock::now()),
+      last_draw_(t_start_) {}
+
+void CampaignProgress::draw(std::uint64_t done, bool final_draw, const std::string& note) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (!final_draw && now - last_draw_ < std::chrono::milliseconds(200)) return;
+  last_draw_ = now;
+  const double el = std::chrono::duration<double>(now - t_start_).count();
+  const double rate = el > 0 ? double(done - start_) / el : 0;
+  const double eta = rate > 0 ? double(runs_ - done) / rate : 0;
+  const int width = 30;
+  const int filled = static_cast<int>(width * double(done) / double(runs_));
+  std::fprintf(stderr, "\r[%s%s] %llu/%llu runs  %.0f runs/s  ETA %.1f s %s", std::string(filled, '=').c_str(),
+               std::string(width - filled, ' ').c_str(), (unsigned long long)done,
+               (unsigned long long)runs_, rate, eta, note.c_str());
+  if (final_draw) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+struct CampaignOutput::Files {
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  fs::path dir;
+  std::string partial, final_runs, summary;
+  DirectoryLock lock;  // held for the lifetime of the output: one process per campaign directory
+  std::ofstream runs;  // runs.csv.partial, appended
+  explicit Files(const fs::path& d)
+      : dir(d), partial((d / "runs.csv.partial").string()), final_runs((d / "runs.csv").string()),
+        summary((d / "summary.json").string()), lock(created_directory(d)) {}
+};
+
+CampaignOutput::CampaignOutput(const CampaignSpec& c, const CampaignOptions& o)
+    : spec_(c), options_(o), files_(std::make_unique<Files>(fs::path(o.output_dir))) {
+  const fs::path& dir = files_->dir;
   const std::string spec_path = (dir / "campaign.yaml").string();
-  const std::string partial = (dir / "runs.csv.partial").string();
-  const std::string final_runs = (dir / "runs.csv").string();
-  const std::string summary = (dir / "summary.json").string();
+  const std::string& partial = files_->partial;
+  const std::string& final_runs = files_->final_runs;
   const std::string header = header_line(c);
-  const DirectoryLock lock(dir);  // held until this returns: one process per campaign directory
 
   // a directory that an early interrupt left without any campaign file: --resume starts afresh
   const bool resume =
@@ -289,85 +323,65 @@ CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
     } else if (fs::exists(partial)) {
       start = recover_partial(partial, header, c.controllers.size());
     }
-    out.runs_resumed = start;
   } else {
     if (fs::exists(partial))
       throw ConfigError(partial, 1, 1, "", "an interrupted campaign is here; continue it with --resume or remove the directory");
     fs::remove(final_runs);
-    fs::remove(summary);
+    fs::remove(files_->summary);
     write_file_atomically(spec_path, [&](std::ostream& s) { s << c.fingerprint; });
   }
-
+  first_ = written_ = start;
   if (start < c.runs) {
     // the header is written atomically: a kill cannot leave a torn header that --resume refuses
     if (!fs::exists(partial)) write_file_atomically(partial, [&](std::ostream& s) { s << header << "\n"; });
-    std::ofstream f(partial, std::ios::binary | std::ios::app);
-    if (!f) throw_io_error(partial, "cannot open for writing");
-    const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
-    std::uint64_t next = start, done = start;
-    std::size_t pending = 0;
-    const auto t_start = std::chrono::steady_clock::now();
-    auto last_draw = t_start;
-    bool stopped = false;
-    auto progress = [&](bool final_draw) {
-      if (!o.progress) return;
-      const auto now = std::chrono::steady_clock::now();
-      if (!final_draw && now - last_draw < std::chrono::milliseconds(200)) return;
-      last_draw = now;
-      const double el = std::chrono::duration<double>(now - t_start).count();
-      const double rate = el > 0 ? double(done - start) / el : 0;
-      const double eta = rate > 0 ? double(c.runs - done) / rate : 0;
-      const int width = 30;
-      const int filled = static_cast<int>(width * double(done) / double(c.runs));
-      std::fprintf(stderr, "\r[%s%s] %llu/%llu runs  %.0f runs/s  ETA %.1f s ", std::string(filled, '=').c_str(),
-                   std::string(width - filled, ' ').c_str(), (unsigned long long)done,
-                   (unsigned long long)c.runs, rate, eta);
-      if (final_draw) std::fprintf(stderr, "\n");
-      std::fflush(stderr);
-    };
-    tbb::parallel_pipeline(
-        4 * threads,
-        tbb::make_filter<void, std::uint64_t>(
-            tbb::filter_mode::serial_in_order,
-            [&](tbb::flow_control& fc) -> std::uint64_t {
-              const bool interrupted = (o.stop && o.stop->load()) ||
-                                       (o.stop_after && next - start >= o.stop_after);
-              if (next >= c.runs || interrupted) {
-                stopped = interrupted && next < c.runs;
-                fc.stop();
-                return 0;
-              }
-              return next++;
-            }) &
-            tbb::make_filter<std::uint64_t, RunRow>(
-                tbb::filter_mode::parallel, [&](std::uint64_t i) { return execute_run(c, i); }) &
-            tbb::make_filter<RunRow, void>(tbb::filter_mode::serial_in_order, [&](RunRow r) {
-              f << r.text;
-              ++done;
-              if (++pending >= o.batch) {
-                f.flush();
-                if (!f) throw_io_error(partial, "write failed");
-                pending = 0;
-              }
-              progress(false);
-            }));
+    files_->runs.open(partial, std::ios::binary | std::ios::app);
+    if (!files_->runs) throw_io_error(partial, "cannot open for writing");
+  }
+}
+
+CampaignOutput::~CampaignOutput() = default;
+
+void CampaignOutput::append(const std::string& rows) {
+  std::ofstream& f = files_->runs;
+  f << rows;
+  ++written_;
+  if (++pending_ >= options_.batch) {
+    f.flush();
+    if (!f) throw_io_error(files_->partial, "write failed");
+    pending_ = 0;
+  }
+}
+
+void CampaignOutput::flush() {
+  std::ofstream& f = files_->runs;
+  f.flush();
+  if (!f) throw_io_error(files_->partial, "write failed");
+  pending_ = 0;
+}
+
+CampaignOutcome CampaignOutput::finish() {
+  const CampaignSpec& c = spec_;
+  CampaignOutcome out;
+  out.runs_resumed = first_;
+  out.runs_done = written_;
+  const std::string& partial = files_->partial;
+  const std::string& final_runs = files_->final_runs;
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - files_->t0).count();
+  };
+  if (files_->runs.is_open()) {
+    std::ofstream& f = files_->runs;
     f.flush();
     if (!f) throw_io_error(partial, "write failed");
     f.close();
     if (f.fail()) throw_io_error(partial, "write failed");
-    progress(true);
-    out.runs_done = done;
-    if (stopped || done < c.runs) {
-      out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      return out;
-    }
-    fs::rename(partial, final_runs);
-  } else if (fs::exists(partial)) {
-    // every run is in the partial file (interrupted between its last flush and the rename)
-    fs::rename(partial, final_runs);
   }
-  out.runs_done = c.runs;
+  if (written_ < c.runs) {
+    out.seconds = elapsed();
+    return out;
+  }
+  // (also when every run was in the partial file: interrupted between its last flush and the rename)
+  if (fs::exists(partial)) fs::rename(partial, final_runs);
 
   SummaryRequest rq;
   rq.runs_csv = final_runs;
@@ -389,11 +403,43 @@ CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
     defs += "  " + name + " [" + m->unit + "]: " + m->definition + "\n";
   }
   j["campaign"]["model"] = c.model_type;
-  write_file_atomically(summary, [&](std::ostream& s) { s << j.dump(2) << "\n"; });
+  write_file_atomically(files_->summary, [&](std::ostream& s) { s << j.dump(2) << "\n"; });
   out.summary_table = sr.table + defs;
   out.complete = true;
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.seconds = elapsed();
   return out;
+}
+
+CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
+  CampaignOutput output(c, o);
+  const std::uint64_t start = output.first_run();
+  if (start < c.runs) {
+    const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
+    std::uint64_t next = start;
+    CampaignProgress progress(o.progress, c.runs, start);
+    tbb::parallel_pipeline(
+        4 * threads,
+        tbb::make_filter<void, std::uint64_t>(
+            tbb::filter_mode::serial_in_order,
+            [&](tbb::flow_control& fc) -> std::uint64_t {
+              const bool interrupted = (o.stop && o.stop->load()) ||
+                                       (o.stop_after && next - start >= o.stop_after);
+              if (next >= c.runs || interrupted) {
+                fc.stop();
+                return 0;
+              }
+              return next++;
+            }) &
+            tbb::make_filter<std::uint64_t, std::string>(
+                tbb::filter_mode::parallel, [&](std::uint64_t i) { return campaign_run_rows(c, i); }) &
+            tbb::make_filter<std::string, void>(tbb::filter_mode::serial_in_order, [&](const std::string& r) {
+              output.append(r);
+              progress.draw(output.runs_written(), false);
+            }));
+    progress.draw(output.runs_written(), true);
+  }
+  return output.finish();
 }
 
 }  // namespace vtolkit::app

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -78,6 +80,56 @@ struct CampaignOutcome {
   std::uint64_t runs_resumed = 0;  ///< of which were already there when resuming
   double seconds = 0;
   std::string summary_table;       ///< the printed table (complete campaigns)
+};
+
+/// The CSV rows of run `run` (one per controller, each ending in a newline): a function of the
+/// campaign and the run index only, so any process or thread may compute any run.
+std::string campaign_run_rows(const CampaignSpec& spec, std::uint64_t run);
+
+/// The progress bar on stderr (when enabled: a terminal), redrawn at most every 200 ms.
+class CampaignProgress {
+ public:
+  CampaignProgress(bool enabled, std::uint64_t runs, std::uint64_t start);
+  /// `done` runs of the campaign's are on disk; `note` is printed after the bar.
+  void draw(std::uint64_t done, bool final_draw, const std::string& note = "");
+
+ private:
+  bool enabled_;
+  std::uint64_t runs_, start_;
+  std::chrono::steady_clock::time_point t_start_, last_draw_;
+};
+
+/// The output side of a campaign: owns OUTPUT_DIR (an flock held for the object's lifetime),
+/// writes campaign.yaml, recovers runs.csv.partial on --resume, takes the rows of runs first_run(),
+/// first_run() + 1, ... in order, and at the end renames the runs file and writes summary.json.
+/// run_campaign and the MPI runner (campaign_mpi.hpp) both write through it, so their files are
+/// the same bytes. Throws as run_campaign does.
+class CampaignOutput {
+ public:
+  CampaignOutput(const CampaignSpec& spec, const CampaignOptions& options);
+  ~CampaignOutput();
+  CampaignOutput(const CampaignOutput&) = delete;
+  CampaignOutput& operator=(const CampaignOutput&) = delete;
+
+  /// Runs [0, first_run()) are on disk (resumed); the next append() is run first_run().
+  std::uint64_t first_run() const { return first_; }
+  /// Runs on disk so far.
+  std::uint64_t runs_written() const { return written_; }
+  /// Append the rows of run runs_written() (flushed every options.batch runs).
+  void append(const std::string& rows);
+  /// Write what append() buffered to the file now.
+  void flush();
+  /// Flush; when every run is written, rename runs.csv.partial to runs.csv and write
+  /// summary.json. `seconds` and the summary are filled in the returned outcome.
+  CampaignOutcome finish();
+
+ private:
+  struct Files;
+  const CampaignSpec& spec_;
+  const CampaignOptions& options_;
+  std::unique_ptr<Files> files_;
+  std::uint64_t first_ = 0, written_ = 0;
+  std::size_t pending_ = 0;
 };
 
 /// Run (or resume) a campaign into options.output_dir: campaign.yaml (the resolved spec),
