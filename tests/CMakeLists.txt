@@ -19,7 +19,11 @@ gtest_discover_tests(vtolkit_public_header_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_tests
   COMMAND ${VTOLKIT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>")
+# VTOLKIT_MPI: test_campaign_mpi.py runs mpirun (skipped without MPI). VTOLKIT_SANITIZE: it is
+# skipped in the sanitizer build, where LeakSanitizer reports Open MPI's start-up allocations
+# (MPI_Init's, which it keeps to the end of the process), not vtolkit's.
+set_tests_properties(cli_tests PROPERTIES ENVIRONMENT
+  "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>;VTOLKIT_MPI=${VTOLKIT_MPI};VTOLKIT_SANITIZE=${VTOLKIT_SANITIZE}")
 
 # The installed package: install into a temporary prefix, build tests/package/consumer against it
 # with find_package(vtolkit), and run the installed CLI with the source tree out of reach.
