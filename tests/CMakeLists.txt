@@ -20,8 +20,9 @@ add_test(NAME cli_tests
   COMMAND ${VTOLKIT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/cli
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # VTOLKIT_MPI: test_campaign_mpi.py runs mpirun (skipped without MPI). VTOLKIT_SANITIZE: it is
-# skipped in the sanitizer build, where LeakSanitizer reports Open MPI's start-up allocations
-# (MPI_Init's, which it keeps to the end of the process), not vtolkit's.
+# skipped in the sanitizer build: LeakSanitizer reports leaks inside Open MPI 4.1.4 itself (a
+# program that only calls MPI_Init_thread and MPI_Finalize reports ~20 KB of them under mpirun).
+# The non-MPI tests of that build run the same binary without mpirun, which never calls MPI_Init.
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT
   "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>;VTOLKIT_MPI=${VTOLKIT_MPI};VTOLKIT_SANITIZE=${VTOLKIT_SANITIZE}")
 

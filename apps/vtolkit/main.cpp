@@ -1,6 +1,7 @@
 // vtolkit command-line tool.
 //   vtolkit run SCENARIO.yaml [--set key.path=value]... [-o out.csv] [--summary out.json]
 //   vtolkit mc CAMPAIGN.yaml [--set key=value]... [--output-dir DIR] [--threads N] [--resume]
+//   mpirun -n N vtolkit mc ...   (or srun: the runs shared among the ranks, docs/cluster.md)
 //   vtolkit reproduce NAME [--output-dir DIR] [--plot] [--threads N]
 //   vtolkit list
 //   vtolkit aero fit DATA.csv [--centres NxM] [--ridge R] [-o model.yaml] (apps/vtolkit/aero_command.cpp)

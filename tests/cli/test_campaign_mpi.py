@@ -6,8 +6,8 @@ mpirun. Every comparison is against a one-process run of the
 same campaign (the path that test_campaign_faults.py checks against an uninterrupted run).
 
 Skipped when the CLI was built without MPI (VTOLKIT_MPI=OFF) or mpirun is missing, and in the
-sanitizer build (see tests/CMakeLists.txt: Open MPI's own start-up allocations are not ours to
-report).
+sanitizer build (tests/CMakeLists.txt: LeakSanitizer reports leaks inside Open MPI's own
+MPI_Init/MPI_Finalize).
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ pytestmark = [
     pytest.mark.skipif(not _built_with_mpi(), reason="vtolkit built without MPI (VTOLKIT_MPI=OFF)"),
     pytest.mark.skipif(shutil.which("mpirun") is None, reason="no mpirun (Debian: openmpi-bin)"),
     pytest.mark.skipif(os.environ.get("VTOLKIT_SANITIZE", "").upper() in ("1", "ON"),
-                       reason="sanitizer build: Open MPI's start-up allocations are reported as leaks"),
+                       reason="sanitizer build: LeakSanitizer reports leaks inside Open MPI's MPI_Init/Finalize"),
 ]
 
 # CI may run as root; Open MPI refuses that unless told
@@ -164,3 +164,21 @@ def test_a_killed_rank_leaves_a_campaign_that_resume_completes(reference, tmp_pa
     r = run_cli("mc", campaign, "--output-dir", out, "--threads", "2", "--resume")
     assert r.returncode == 0, r.stderr
     assert_same_files(out, ref)
+
+
+def test_bad_input_under_mpirun_is_reported_once_and_writes_nothing(reference, tmp_path):
+    campaign, _ = reference
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("runs: 10\nseed: 1\n")
+    r = run_mpi(2, "mc", bad, "--output-dir", tmp_path / "bad_out")
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.count("bad.yaml:1:1: scenario: missing required field") == 1, r.stderr
+    assert not (tmp_path / "bad_out").exists()
+    # rank 0 refuses to resume a different campaign; the other ranks end without waiting for it
+    out = tmp_path / "out"
+    assert run_cli("mc", campaign, "--output-dir", out, "--threads", "2").returncode == 0
+    before = (out / "runs.csv").read_bytes()
+    r = run_mpi(2, "mc", campaign, "--set", "seed=5", "--output-dir", out, "--resume")
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.count("holds a different campaign") == 1, r.stderr
+    assert (out / "runs.csv").read_bytes() == before
