@@ -4,7 +4,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -49,6 +48,9 @@ constexpr double kStopWaitSeconds = 0.5;
 // A rank that has not returned its chunk after this many times the longest chunk so far (and at
 // least kSilentSeconds) is reported on stderr, once.
 constexpr double kSilentFactor = 20.0, kSilentSeconds = 10.0;
+// Without a progress bar (stderr not a terminal: a batch job's log), rank 0 writes a progress line
+// this often.
+constexpr double kProgressLineSeconds = 30.0;
 
 enum class GrantStatus : std::uint64_t { work = 0, done = 1, stopped = 2 };
 
@@ -326,6 +328,7 @@ class Coordinator {
       for (int r = 1; r < ranks_; ++r)
         if (pending_[std::size_t(r)]) answer(r, pending_[std::size_t(r)]);
       progress_.draw(output_.runs_written(), false);
+      progress_line();
       bool stopping;
       {
         std::lock_guard<std::mutex> lk(m_);
@@ -342,6 +345,19 @@ class Coordinator {
       report_silent_ranks();
       if (!busy) std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
+  }
+
+  /// The progress line of a batch log (no bar): runs on disk, rate, the chunks out at the ranks.
+  void progress_line() {
+    if (o_.progress || seconds_since(last_line_) < kProgressLineSeconds) return;
+    last_line_ = Clock::now();
+    std::lock_guard<std::mutex> lk(m_);
+    const double el = seconds_since(t_start_);
+    const double rate = el > 0 ? double(written_ - output_.first_run()) / el : 0;
+    std::fprintf(stderr, "vtolkit mc: %llu/%llu runs written, %.0f runs/s, ETA %.0f s, %zu runs buffered\n",
+                 (unsigned long long)written_, (unsigned long long)c_.runs, rate,
+                 rate > 0 ? double(c_.runs - written_) / rate : 0.0, buffer_.size());
+    std::fflush(stderr);
   }
 
   static double seconds_since(Clock::time_point t) {
@@ -401,6 +417,8 @@ class Coordinator {
   std::vector<Clock::time_point> granted_at_;  // per rank: when its chunk was handed out
   std::vector<bool> reported_silent_;
   double longest_chunk_ = 0;  // seconds from grant to rows, any rank
+  const Clock::time_point t_start_ = Clock::now();
+  Clock::time_point last_line_ = Clock::now();
   bool stopping_ = false, gave_up_ = false;
   CampaignProgress progress_;
 };
