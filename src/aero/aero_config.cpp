@@ -132,6 +132,28 @@ void configure_aero(AppAeroVtol6& plant, const AeroModelConfig* c) {
   }
 }
 
+void configure_aero(AppAeroPvtol& plant, const AeroModelConfig* c) {
+  plant.aero_enabled = c != nullptr && c->enabled();
+  if (!plant.aero_enabled) return;
+  AppAeroVtol6 space;  // the coefficient model and air, configured once (the 6DOF code)
+  configure_aero(space, c);
+  plant.drag = space.drag;
+  plant.coefficient = space.coefficient;
+  plant.wind = Vec2<double>(c->wind[0], c->wind[1]);
+  plant.mass = c->mass;
+}
+
+std::vector<std::string> planar_aero_columns() {
+  return {"airspeed", "reynolds", "sin_alpha", "cn", "drag_x", "drag_y"};
+}
+
+std::array<double, 6> planar_aero_row(const AppAeroPvtol& plant, const PvtolKinematics<double>& k) {
+  const Vec3<double> va = aero::plane_to_space(plant.air_velocity(k.cg));
+  const aero::NormalDragJet<double> j = aero::normal_drag_jet(plant.drag, plant.coefficient, va,
+                                                              aero::planar_thrust_axis(k.c, k.s), aero::JetOrder::value);
+  return {va.norm(), j.reynolds, j.sin_alpha, j.cn, j.force.x(), j.force.z()};
+}
+
 std::vector<std::string> aero_columns() {
   return {"airspeed", "reynolds", "sin_alpha", "cn", "drag_x", "drag_y", "drag_z"};
 }

@@ -12,11 +12,13 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
 #include "aero/rbf_fit.hpp"
 #include "registry/parameters.hpp"
+#include "vtolkit/aero/aero_pvtol.hpp"
 #include "vtolkit/aero/aero_vtol6.hpp"
 #include "vtolkit/aero/first_order_model.hpp"
 #include "vtolkit/aero/normal_drag.hpp"
@@ -40,6 +42,25 @@ struct AnyAeroCoefficient {
 };
 
 using AppAeroVtol6 = aero::AeroVtol6<double, AnyAeroCoefficient>;
+using AppAeroPvtol = aero::AeroPvtol<double, AnyAeroCoefficient>;
+
+/// The scenario's coefficient model for a float twin (the registry's step-by-step object): evaluated
+/// in double, rounded to float (the run-time model is a variant of double models).
+struct FloatAeroCoefficient {
+  AnyAeroCoefficient model;
+  template <class T>
+  T normal(const T& re, const T& s) const noexcept {
+    return T(model.normal(double(re), double(s)));
+  }
+  aero::CoefficientJet<float> normal_jet(float re, float s, aero::JetOrder order = aero::JetOrder::second) const noexcept {
+    const aero::CoefficientJet<double> j = model.normal_jet(double(re), double(s), order);
+    return {float(j.value), float(j.d_re), float(j.d_s), float(j.d_re_re), float(j.d_re_s), float(j.d_s_s)};
+  }
+};
+
+/// The coefficient model of a controller in scalar T (float: FloatAeroCoefficient).
+template <class T>
+using AeroCoefficientOf = std::conditional_t<std::is_same_v<T, float>, FloatAeroCoefficient, AnyAeroCoefficient>;
 
 struct AeroModelConfig {
   std::string type = "none";   ///< none | first-order | rbf
@@ -48,6 +69,7 @@ struct AeroModelConfig {
   aero::NormalDragParams<double> drag{};
   std::array<double, 3> wind{};  ///< [m/s], inertial frame
   std::shared_ptr<const AppRbfNetwork> network;  ///< rbf: loaded and validated at parse time
+  double mass = 1.0;             ///< pvtol: m [kg] of A/m (the 6DOF models have their own mass)
   bool enabled() const noexcept { return type != "none"; }
 };
 
@@ -65,6 +87,8 @@ AeroModelConfig parse_aero_config(const std::map<std::string, YAML::Node>& value
 
 /// Configure a 6DOF plant's aerodynamics (config null or type none: off).
 void configure_aero(AppAeroVtol6& plant, const AeroModelConfig* config);
+/// Configure the planar plant's aerodynamics (the model's wind.x, wind.y and mass; null or none: off).
+void configure_aero(AppAeroPvtol& plant, const AeroModelConfig* config);
 
 /// CSV columns added to a 6DOF run with aerodynamics: airspeed |v - w|, Re (2.57), sin alpha (2.56),
 /// CN, and the drag A (inertial frame, 2.49).
@@ -73,5 +97,9 @@ std::vector<std::string> aero_columns();
 /// The values of aero_columns() at a state.
 std::array<double, 7> aero_row(const AppAeroVtol6& plant, const RigidBodyState<double>& s,
                                const Mat3<double>& r);
+
+/// The PVTOL's: airspeed, Re, sin alpha, CN, drag_x, drag_y (in the plane, [N]).
+std::vector<std::string> planar_aero_columns();
+std::array<double, 6> planar_aero_row(const AppAeroPvtol& plant, const PvtolKinematics<double>& k);
 
 }  // namespace vtolkit::app

@@ -21,7 +21,13 @@
 
 namespace vtolkit::app {
 
-ControllerEntry cascade_entry();  // cascade_registration.cpp: the 6DOF cascade's keys and checks
+ControllerEntry cascade_entry();  // cascade_registration.cpp: the cascade's keys and checks
+// aero_cascade_pvtol_registration.cpp: the planar vehicle
+std::vector<std::string> aero_cascade_pvtol_columns(const Scenario& s);
+RunResult run_aero_cascade_pvtol(const Scenario& s, bool record, const RowSink* sink);
+std::unique_ptr<ControllerInstance> make_aero_cascade_pvtol(const Scenario& s);
+std::vector<ParamSpec> aero_cascade_pvtol_params();
+void aero_cascade_pvtol_finalize(Scenario& sc, const std::vector<std::string>& given, const FailAt& fail);
 
 namespace {
 
@@ -30,29 +36,11 @@ using namespace cascade_parts;
 using namespace param;
 
 
-/// The scenario's coefficient model for the float twin: evaluated in double, rounded to float (the
-/// run-time model is a variant over the first-order model and a shared RBF network, both double).
-struct FloatAeroCoefficient {
-  AnyAeroCoefficient model;
-  template <class T>
-  T normal(const T& re, const T& s) const noexcept {
-    return T(model.normal(double(re), double(s)));
-  }
-  aero::CoefficientJet<float> normal_jet(float re, float s, aero::JetOrder order = aero::JetOrder::second) const noexcept {
-    const aero::CoefficientJet<double> j = model.normal_jet(double(re), double(s), order);
-    return {float(j.value), float(j.d_re), float(j.d_s), float(j.d_re_re), float(j.d_re_s), float(j.d_s_s)};
-  }
-};
-
-template <class T>
-using CoefficientOf = std::conditional_t<std::is_same_v<T, float>, FloatAeroCoefficient, AnyAeroCoefficient>;
-
-
 /// The controller of an aero-cascade scenario: the model's vehicle and (by default) its drag model.
 template <class VC, class Att>
 auto make_aero_cascade(const Scenario& s) {
   using T = scalar_of_t<VC>;
-  using Coefficient = CoefficientOf<T>;
+  using Coefficient = AeroCoefficientOf<T>;
   const ControllerConfig& cc = s.controller;
   const RigidBodyModelConfig& rb = *s.model.rigid_body;
   AeroCascade6Controller<T, VC, AnyThrustLaw<T>, Att, Coefficient> k;
@@ -171,20 +159,16 @@ ControllerEntry aero_cascade_entry() {
   ControllerEntry e;
   e.name = "aero-cascade";
   e.summary =
-      "The 6DOF cascade (Chapter 5, every key of controller.type cascade on symmetric-vtol) with the "
+      "The cascade (every key of controller.type cascade; the PVTOL's of Chapters 3-4 on pvtol, the 6DOF "
+      "one of Chapter 5 on symmetric-vtol) with the "
       "normal drag in the outer loop (Chapter 6): the closed-loop acceleration and its rate include "
       "the modelled drag A(v - wind, r3), and the inversion solves k r3d + A(v, r3d)/m = F for the "
       "thrust direction, numerically (Newton, implicit-function rates) or approximately (fixed-point "
       "passes). The drag model is the plant's model.aero; with model.aero.type none (or aero_model: "
-      "none) it is the drag-free cascade exactly.";
+      "none) it is the drag-free cascade exactly. On pvtol also velocity tracking (tracking: velocity).";
   e.thesis = "Ch. 6 (section 1.1: numerical vs approximate inverse; derived: docs/chapter6.md), on Ch. 5";
-  e.plants = {"symmetric-vtol"};
-  for (const ParamSpec& p : cascade.params)
-    if (p.applies_to("symmetric-vtol")) {
-      ParamSpec q = p;
-      q.plants.clear();  // the only plant of this controller
-      e.params.push_back(q);
-    }
+  e.plants = {"pvtol", "symmetric-vtol"};
+  e.params = cascade.params;  // with their plants (the PVTOL's epsilon, the 6DOF reference and attitude error)
   e.params.push_back(choice("inversion", "numerical", {"numerical", "approximate"},
                             "the thrust-direction inverse with the drag: Newton on the root of (6.4), "
                             "safeguarded by bisection (docs/chapter6.md section 5) | fixed-point passes "
@@ -195,10 +179,16 @@ ControllerEntry aero_cascade_entry() {
   e.params.push_back(choice("aero_model", "plant", {"plant", "none"},
                             "the drag model the controller inverts: the plant's model.aero (exact "
                             "knowledge) | none (the drag-free cascade)"));
-  e.finalize = cascade.finalize;  // b0 < g, the 3D deflection, the reference keys
-  e.diagnostic_columns = columns;
-  e.run = run;
-  e.make = make;
+  for (const ParamSpec& p : aero_cascade_pvtol_params()) e.params.push_back(p);
+  e.finalize = [finalize = cascade.finalize](Scenario& sc, const std::vector<std::string>& given, const FailAt& fail) {
+    finalize(sc, given, fail);  // b0 < g, the 3D deflection, the reference keys
+    if (sc.model.type == "pvtol") aero_cascade_pvtol_finalize(sc, given, fail);
+  };
+  e.diagnostic_columns = [](const Scenario& s) { return s.model.type == "pvtol" ? aero_cascade_pvtol_columns(s) : columns(s); };
+  e.run = [](const Scenario& s, bool record, const RowSink* sink) {
+    return s.model.type == "pvtol" ? run_aero_cascade_pvtol(s, record, sink) : run(s, record, sink);
+  };
+  e.make = [](const Scenario& s) { return s.model.type == "pvtol" ? make_aero_cascade_pvtol(s) : make(s); };
   return e;
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <boost/mp11/algorithm.hpp>
 #include <boost/mp11/list.hpp>
@@ -19,6 +20,7 @@
 #include "vtolkit/control/dynamic_virtual_control6.hpp"
 #include "vtolkit/control/reference_trajectory.hpp"
 #include "vtolkit/control/virtual_control6.hpp"
+#include "vtolkit/models/control_point.hpp"
 
 namespace vtolkit::app::cascade_parts {
 
@@ -103,6 +105,64 @@ ReferenceTrajectory<T> make_reference(const ControllerConfig& c) {
   return r;
 }
 
+/// The PVTOL virtual control of a scenario (Chapters 3-4).
+template <class VC>
+VC make_virtual2(const ControllerConfig& c, double gravity) {
+  using T = scalar_of_t<VC>;
+  const TranslationalGains<T> gains{T(c.number("gains.c11")), T(c.number("gains.c12")), T(c.number("gains.c21")),
+                                    T(c.number("gains.c22"))};
+  VC v;
+  v.gains = gains;
+  if constexpr (requires { v.b0; v.saturation; }) {
+    v.b0 = T(c.number("b0"));
+    v.saturation = saturation_of(c.text("saturation"));
+  }
+  if constexpr (requires { v.D1; }) {
+    v.gravity = T(gravity);
+    v.c0 = T(c.number("c0"));
+    v.D1 = T(c.number("D1"));
+    v.D2 = T(c.number("D2"));
+    v.K = T(c.number("K"));
+    v.repulsion = repulsion_of(c.text("repulsion"));
+    const std::string& d = c.text("deflection");
+    v.deflection = d == "none" ? DeflectionProfile::none : d == "thesis-raw" ? DeflectionProfile::thesis_raw
+                                                                            : DeflectionProfile::thesis;
+  }
+  return v;
+}
+
+/// The PVTOL cascade's diagnostic columns (the cured parts add the uncured a_d, the dynamic part its
+/// memory) and their values at one output (`p`: the control point of the controller's epsilon).
+inline std::vector<std::string> columns2(const Scenario& s) {
+  std::vector<std::string> cols = {"u1_bar", "k1", "k2", "k2_dot", "k2_ddot", "zeta1", "zeta2", "psi_norm", "ad_x", "ad_y"};
+  const std::string& vc = s.controller.text("virtual_control");
+  if (vc != "plain") cols.insert(cols.end(), {"ad_plain_x", "ad_plain_y"});
+  if (vc == "dynamic") cols.insert(cols.end(), {"delta_x", "delta_y", "delta_dot_x", "delta_dot_y"});
+  return cols;
+}
+
+/// The diagnostic row of a PVTOL cascade output: the uncured -C1 lambda - C2 sigma at the control
+/// point `p` (cured parts) and the added dynamics' memory (dynamic part).
+template <class VC, class Out, class Mem>
+void diag2(std::vector<double>& row, const VC& vc, const Out& out, const Mem& mem, const ControlPointState<double>& p) {
+  const auto& d = out.diag;
+  const double v[] = {d.u1_bar, d.k1, d.k2, d.k2_dot, d.k2_ddot, d.zeta1, d.zeta2, d.psi_norm, d.a_d.x(), d.a_d.y()};
+  row.insert(row.end(), std::begin(v), std::end(v));
+  if constexpr (!std::is_same_v<VC, PlainVirtualControl<double>>) {
+    const Vec2<double> a = vc.gains.apply(Vec2<double>(p.lambda_x, p.lambda_y), Vec2<double>(p.sigma_x, p.sigma_y));
+    row.insert(row.end(), {a.x(), a.y()});
+  }
+  if constexpr (std::is_same_v<VC, DynamicVirtualControl<double>>) {
+    const auto& m = mem.virtual_control;
+    row.insert(row.end(), {m.delta.x(), m.delta.y(), m.delta_dot.x(), m.delta_dot.y()});
+  }
+}
+
+inline std::vector<std::string> memory_names2(const Scenario& s) {
+  std::vector<std::string> n = {"k2_ref"};
+  if (s.controller.text("virtual_control") == "dynamic") n.insert(n.end(), {"delta_x", "delta_y", "delta_dot_x", "delta_dot_y"});
+  return n;
+}
 template <class VC>
 VC make_virtual6(const ControllerConfig& c, double gravity) {
   using T = scalar_of_t<VC>;

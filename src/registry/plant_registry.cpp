@@ -205,7 +205,8 @@ RigidBodyState<double> initial_rigid_body_state(const Scenario& s) {
 
 PvtolAppPlant make_pvtol_plant(const Scenario& s) {
   PvtolAppPlant p;
-  static_cast<Pvtol<double>&>(p) = make_pvtol(s.model);
+  p.params = make_pvtol(s.model).params;
+  configure_aero(p, s.model.aero.get());
   return p;
 }
 
@@ -219,19 +220,23 @@ RigidBodyAppPlant make_rigid_body_plant(const Scenario& s) {
 
 std::vector<std::string> plant_columns(const Scenario& s) {
   std::vector<std::string> c = plant_entry(s.model.type).state_columns;
-  if (is_rigid_body_model(s.model.type) && s.model.aero && s.model.aero->enabled())
-    for (const auto& a : aero_columns()) c.push_back(a);
+  if (s.model.aero && s.model.aero->enabled())
+    for (const auto& a : is_rigid_body_model(s.model.type) ? aero_columns() : planar_aero_columns()) c.push_back(a);
   return c;
 }
 
-void append_plant_row(std::vector<double>& data, const PvtolAppPlant& plant, double t, const PvtolPlant::Kinematics& k,
-                      const PvtolPlant::Input& u, const PvtolPlant::Reference& r) {
+void append_plant_row(std::vector<double>& data, const PvtolAppPlant& plant, double t, const PvtolAppPlant::Kinematics& k,
+                      const PvtolAppPlant::Input& u, const PvtolAppPlant::Reference& r) {
   const ControlPointState<double> p = plant.control_point(k);
   const PlantSample q = plant.sample(k, u, r);
   const auto& cg = k.cg;
   const double row[] = {t,     p.lambda_x, p.sigma_x, p.lambda_y, p.sigma_y, p.theta, p.omega, cg.x,
                         cg.vx, cg.y,       cg.vy,     u.u1,       u.u2,      q.mu,    q.error_cg};
   data.insert(data.end(), std::begin(row), std::end(row));
+  if (plant.aero_enabled) {
+    const auto a = planar_aero_row(plant, k);
+    data.insert(data.end(), a.begin(), a.end());
+  }
 }
 
 void append_plant_row(std::vector<double>& data, const RigidBodyAppPlant& plant, double t,

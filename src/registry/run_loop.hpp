@@ -15,9 +15,9 @@
 
 namespace vtolkit::app {
 
-/// The plants the registry builds: the PVTOL, and the 6DOF rigid body with its optional
-/// aerodynamics (model.aero: the plant feels the drag, the controllers do not model it).
-using PvtolAppPlant = PvtolPlant;
+/// The plants the registry builds: the PVTOL and the 6DOF rigid body, each with its optional
+/// aerodynamics (model.aero: the plant feels the drag; only aero-cascade models it).
+using PvtolAppPlant = PvtolPlantOf<AppAeroPvtol>;
 using RigidBodyAppPlant = RigidBodyPlant<AppAeroVtol6>;
 
 PvtolAppPlant make_pvtol_plant(const Scenario& s);
@@ -28,8 +28,8 @@ std::vector<std::string> plant_columns(const Scenario& s);
 
 /// Append the plant's values of one CSV row.
 void append_plant_row(std::vector<double>& data, const PvtolAppPlant& plant, double t,
-                      const PvtolPlant::Kinematics& k, const PvtolPlant::Input& u,
-                      const PvtolPlant::Reference& r);
+                      const PvtolAppPlant::Kinematics& k, const PvtolAppPlant::Input& u,
+                      const PvtolAppPlant::Reference& r);
 void append_plant_row(std::vector<double>& data, const RigidBodyAppPlant& plant, double t,
                       const RigidBodyAppPlant::Kinematics& k, const RigidBodyAppPlant::Input& u,
                       const RigidBodyAppPlant::Reference& r);

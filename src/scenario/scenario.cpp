@@ -509,6 +509,21 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
       AeroModelConfig aero = parse_aero_config(v, P.source(), [&](const YAML::Node& at, const std::string& key,
                                                                   const std::string& message) { P.fail(at, key, message); });
       if (aero.enabled()) sc.model.aero = std::make_shared<const AeroModelConfig>(std::move(aero));
+    } else if (spec->name == "pvtol") {  // the planar cylinder vehicle (docs/chapter6.md section 11)
+      auto fail = [&](const YAML::Node& at, const std::string& key, const std::string& message) {
+        P.fail(at, key, message);
+      };
+      AeroModelConfig aero = parse_aero_config(v, P.source(), fail);
+      if (aero.enabled()) {
+        if (!v.count("gravity"))
+          fail(v.at("aero.type"), "model.gravity",
+               "missing: model.aero is in SI units (rho, S, Re from m/s), so the PVTOL must be too; set "
+               "gravity (9.81 m/s^2), the default 1 is the normalised PVTOL");
+        aero.mass = Parser::number(v, "mass", 1.0);
+        sc.model.aero = std::make_shared<const AeroModelConfig>(std::move(aero));
+      } else if (v.count("mass")) {
+        fail(v.at("mass"), "model.mass", "has no effect without model.aero (the PVTOL's inputs are per unit mass)");
+      }
     }
   }
   {  // controller: the registered type's parameters for this model, defaults filled in

@@ -32,7 +32,7 @@ struct ModelConfig {
   double gravity = 1.0;   ///< [m/s^2]; 9.81 by default for the 6DOF models
   double epsilon = 0.0;
   std::optional<RigidBodyModelConfig> rigid_body;  ///< set for vtol6 and symmetric-vtol
-  std::shared_ptr<const AeroModelConfig> aero;     ///< model.aero of the 6DOF models (null: none)
+  std::shared_ptr<const AeroModelConfig> aero;     ///< model.aero (null: none)
 };
 
 /// One validated controller parameter (kind as its ParamSpec declares).

@@ -38,8 +38,10 @@ struct PlantSample {
   double angle = 0;     ///< PVTOL: roll theta [rad]; rigid body: tilt of the thrust axis from Ez [rad]
 };
 
-/// The PVTOL (2.24) with input coupling epsilon.
-struct PvtolPlant : Pvtol<double> {
+/// The PVTOL (2.24) with input coupling epsilon: Pvtol, or a model with its interface
+/// (aero::AeroPvtol: with the normal drag at the CG, docs/chapter6.md section 11).
+template <class Dynamics = Pvtol<double>>
+struct PvtolPlantOf : Dynamics {
   using S = double;
   using State = PvtolState<S>;
   using Input = PvtolInput<S>;
@@ -55,13 +57,13 @@ struct PvtolPlant : Pvtol<double> {
   Kinematics kinematics(const State& x) const noexcept { return pvtol_kinematics(x); }
 
   void rates(const Kinematics& k, const Input& u, double* dx) const noexcept {
-    const State d = derivative(k.cg, u, k.c, k.s);  // (2.24)
+    const State d = this->derivative(k.cg, u, k.c, k.s);  // (2.24)
     write_state(d, dx);
   }
 
   /// Control-point state of the true plant (the model's epsilon), (2.25) corrected.
   ControlPointState<S> control_point(const Kinematics& k) const noexcept {
-    return to_control_point(k.cg, params.epsilon, k.c, k.s);
+    return to_control_point(k.cg, this->params.epsilon, k.c, k.s);
   }
   ControlPointState<S> control_point(const State& x) const noexcept { return control_point(kinematics(x)); }
 
@@ -74,7 +76,7 @@ struct PvtolPlant : Pvtol<double> {
   void cost_rates(const Kinematics& k, const Input& u, const Reference& r, double* dc) const noexcept {
     using std::abs;
     dc[0] = mu_norm(control_point(k), r);
-    dc[1] = abs(u.u1) - params.gravity;
+    dc[1] = abs(u.u1) - this->params.gravity;
     dc[2] = abs(u.u2);
   }
 
@@ -85,6 +87,8 @@ struct PvtolPlant : Pvtol<double> {
     return {mu_norm(p, r), sqrt(ex * ex + evx * evx + ey * ey + evy * evy), u.u1, u.u2, p.theta};
   }
 };
+
+using PvtolPlant = PvtolPlantOf<>;
 
 /// A 6DOF rigid body (2.30): Vtol6, or a plant with its interface (aero::AeroVtol6: with the
 /// normal drag). The control point offset c = Ixx/(m l) (2.47) is where cost_mu is measured.
