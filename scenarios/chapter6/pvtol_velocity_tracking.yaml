@@ -3,7 +3,7 @@ description: >
   The planar cylindrical vehicle (docs/chapter6.md section 11: the PVTOL in SI units, g = 9.81 m/s^2,
   m = 2 kg, with the first-order normal drag of the D = 0.25 m, L = 0.5 m cylinder) tracking a
   velocity only (section 12): from hover, v_r blends (C3) to 12 m/s forward and 1 m/s climb over
-  2-8 s, into a 3 m/s headwind. At the 15 m/s airspeed the drag is about 0.4 of the weight; the
+  2-8 s, into a 3 m/s headwind. At the 15 m/s airspeed the drag is 0.58 of the weight; the
   controller inverts it (numerical inverse) and the velocity error decays as e_v' = -C2 e_v. With
   --set controller.aero_model=none (the drag-free cascade's inversion) a standing velocity error
   remains. Checked by tests/cli/test_chapter6_planar_cli.py.

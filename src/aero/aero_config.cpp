@@ -140,7 +140,6 @@ void configure_aero(AppAeroPvtol& plant, const AeroModelConfig* c) {
   plant.drag = space.drag;
   plant.coefficient = space.coefficient;
   plant.wind = Vec2<double>(c->wind[0], c->wind[1]);
-  plant.mass = c->mass;
 }
 
 std::vector<std::string> planar_aero_columns() {

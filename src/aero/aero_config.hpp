@@ -69,7 +69,6 @@ struct AeroModelConfig {
   aero::NormalDragParams<double> drag{};
   std::array<double, 3> wind{};  ///< [m/s], inertial frame
   std::shared_ptr<const AppRbfNetwork> network;  ///< rbf: loaded and validated at parse time
-  double mass = 1.0;             ///< pvtol: m [kg] of A/m (the 6DOF models have their own mass)
   bool enabled() const noexcept { return type != "none"; }
 };
 
@@ -87,7 +86,7 @@ AeroModelConfig parse_aero_config(const std::map<std::string, YAML::Node>& value
 
 /// Configure a 6DOF plant's aerodynamics (config null or type none: off).
 void configure_aero(AppAeroVtol6& plant, const AeroModelConfig* config);
-/// Configure the planar plant's aerodynamics (the model's wind.x, wind.y and mass; null or none: off).
+/// Configure the planar plant's aerodynamics (wind.x, wind.y; null or none: off; the mass is the model's).
 void configure_aero(AppAeroPvtol& plant, const AeroModelConfig* config);
 
 /// CSV columns added to a 6DOF run with aerodynamics: airspeed |v - w|, Re (2.57), sin alpha (2.56),

@@ -34,8 +34,7 @@ auto make_controller(const Scenario& s) {
   k.attitude.gains = {T(c.number("gains.d1")), T(c.number("gains.d2"))};
   k.gravity = T(g);
   k.epsilon = T(c.number("epsilon"));
-  AppAeroPvtol plant;  // the drag model: the plant's model.aero, configured by the plant's code
-  configure_aero(plant, s.model.aero.get());
+  const PvtolAppPlant plant = make_pvtol_plant(s);  // the drag model: the plant's (exact knowledge)
   k.aero.enabled = plant.aero_enabled && c.text("aero_model") == "plant";
   k.aero.mass = T(plant.mass);
   const aero::NormalDragParams<double>& d = plant.drag;

@@ -207,6 +207,7 @@ PvtolAppPlant make_pvtol_plant(const Scenario& s) {
   PvtolAppPlant p;
   p.params = make_pvtol(s.model).params;
   configure_aero(p, s.model.aero.get());
+  p.mass = s.model.mass;
   return p;
 }
 

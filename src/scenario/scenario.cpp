@@ -243,7 +243,10 @@ const std::vector<NumericKey>& numeric_keys() {
       {"model.epsilon", [](Scenario& s, double v) { s.model.epsilon = v; }},
       // 6DOF models (vtol6, symmetric-vtol): the rigid-body parameters; symmetric-vtol has no
       // inertia.yy (Iyy = Ixx, kept so by inertia.xx)
-      {"model.mass", [](Scenario& s, double v) { Rb::model(s).mass = v; }},
+      {"model.mass", [](Scenario& s, double v) {
+         if (s.model.type == "pvtol") s.model.mass = v;  // the drag's A/m (docs/chapter6.md section 11)
+         else Rb::model(s).mass = v;
+       }},
       {"model.inertia.xx",
        [](Scenario& s, double v) {
          Rb::model(s).Ixx = v;
@@ -519,7 +522,6 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
           fail(v.at("aero.type"), "model.gravity",
                "missing: model.aero is in SI units (rho, S, Re from m/s), so the PVTOL must be too; set "
                "gravity (9.81 m/s^2), the default 1 is the normalised PVTOL");
-        aero.mass = Parser::number(v, "mass", 1.0);
         sc.model.aero = std::make_shared<const AeroModelConfig>(std::move(aero));
       } else if (v.count("mass")) {
         fail(v.at("mass"), "model.mass", "has no effect without model.aero (the PVTOL's inputs are per unit mass)");

@@ -31,6 +31,7 @@ struct ModelConfig {
   std::string type = "pvtol";
   double gravity = 1.0;   ///< [m/s^2]; 9.81 by default for the 6DOF models
   double epsilon = 0.0;
+  double mass = 1.0;      ///< pvtol: m [kg] of the drag's A/m (model.aero only); 6DOF: rigid_body->mass
   std::optional<RigidBodyModelConfig> rigid_body;  ///< set for vtol6 and symmetric-vtol
   std::shared_ptr<const AeroModelConfig> aero;     ///< model.aero (null: none)
 };

@@ -799,12 +799,15 @@ TEST(ScenarioNumbers6dof, PvtolKeysStillSetThePvtolState) {
   EXPECT_EQ(s.controller.number("gains.c11"), 1.5);
   // the 6DOF keys do not apply to the PVTOL, and create nothing
   for (const char* key : {"initial_state.z", "initial_state.lambda_z", "initial_state.qw",
-                          "initial_state.roll", "initial_state.omega_x", "model.mass",
+                          "initial_state.roll", "initial_state.omega_x",
                           "model.inertia.xx", "model.eccentricity"}) {
     SCOPED_TRACE(key);
     EXPECT_NE(set_scenario_number(s, key, 0.5).find("not a numeric scenario key for model pvtol"),
               std::string::npos);
   }
+  // model.mass is the PVTOL's too (the drag's A/m, docs/chapter6.md section 11), and stays planar
+  EXPECT_EQ(set_scenario_number(s, "model.mass", 0.5), "");
+  EXPECT_EQ(s.model.mass, 0.5);
   EXPECT_FALSE(s.initial_state.rigid_body);
   EXPECT_FALSE(s.model.rigid_body);
   EXPECT_EQ(set_scenario_number(s, "model.nothing", 0.5), "not a numeric scenario key");
