@@ -12,11 +12,13 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
 #include "aero/rbf_fit.hpp"
 #include "registry/parameters.hpp"
+#include "vtolkit/aero/aero_pvtol.hpp"
 #include "vtolkit/aero/aero_vtol6.hpp"
 #include "vtolkit/aero/first_order_model.hpp"
 #include "vtolkit/aero/normal_drag.hpp"
@@ -40,6 +42,47 @@ struct AnyAeroCoefficient {
 };
 
 using AppAeroVtol6 = aero::AeroVtol6<double, AnyAeroCoefficient>;
+using AppAeroPvtol = aero::AeroPvtol<double, AnyAeroCoefficient>;
+
+/// A controller's coefficient model: a coefficient model (the plant's model.aero, or an RBF file's)
+/// times a factor (aero-cascade's aero_model_scale: 1 is exact knowledge bit for bit, as multiplying
+/// by 1.0 is exact; 0.8, 1.2 are the model-mismatch rows of docs/chapter6.md).
+struct ControllerAeroCoefficient {
+  AnyAeroCoefficient model;
+  double scale = 1.0;
+  template <class T>
+  T normal(const T& re, const T& s) const noexcept {
+    return model.normal(re, s) * T(scale);
+  }
+  aero::CoefficientJet<double> normal_jet(double re, double s, aero::JetOrder order = aero::JetOrder::second) const noexcept {
+    aero::CoefficientJet<double> j = model.normal_jet(re, s, order);
+    for (double* x : {&j.value, &j.d_re, &j.d_s, &j.d_re_re, &j.d_re_s, &j.d_s_s}) *x *= scale;
+    return j;
+  }
+};
+
+/// The controller's coefficient model from its keys: the plant's model, or the RBF network of
+/// `rbf_file` when not empty (`vtolkit aero fit -o`), times `scale`.
+ControllerAeroCoefficient controller_aero_coefficient(const AnyAeroCoefficient& plant_model,
+                                                      const std::string& rbf_file, double scale);
+
+/// The same for a float twin (the registry's step-by-step object): evaluated in double, rounded to
+/// float (the run-time model is a variant of double models).
+struct FloatAeroCoefficient {
+  ControllerAeroCoefficient model;
+  template <class T>
+  T normal(const T& re, const T& s) const noexcept {
+    return T(model.normal(double(re), double(s)));
+  }
+  aero::CoefficientJet<float> normal_jet(float re, float s, aero::JetOrder order = aero::JetOrder::second) const noexcept {
+    const aero::CoefficientJet<double> j = model.normal_jet(double(re), double(s), order);
+    return {float(j.value), float(j.d_re), float(j.d_s), float(j.d_re_re), float(j.d_re_s), float(j.d_s_s)};
+  }
+};
+
+/// The coefficient model of a controller in scalar T (float: FloatAeroCoefficient).
+template <class T>
+using AeroCoefficientOf = std::conditional_t<std::is_same_v<T, float>, FloatAeroCoefficient, ControllerAeroCoefficient>;
 
 struct AeroModelConfig {
   std::string type = "none";   ///< none | first-order | rbf
@@ -65,6 +108,8 @@ AeroModelConfig parse_aero_config(const std::map<std::string, YAML::Node>& value
 
 /// Configure a 6DOF plant's aerodynamics (config null or type none: off).
 void configure_aero(AppAeroVtol6& plant, const AeroModelConfig* config);
+/// Configure the planar plant's aerodynamics (wind.x, wind.y; null or none: off; the mass is the model's).
+void configure_aero(AppAeroPvtol& plant, const AeroModelConfig* config);
 
 /// CSV columns added to a 6DOF run with aerodynamics: airspeed |v - w|, Re (2.57), sin alpha (2.56),
 /// CN, and the drag A (inertial frame, 2.49).
@@ -73,5 +118,9 @@ std::vector<std::string> aero_columns();
 /// The values of aero_columns() at a state.
 std::array<double, 7> aero_row(const AppAeroVtol6& plant, const RigidBodyState<double>& s,
                                const Mat3<double>& r);
+
+/// The PVTOL's: airspeed, Re, sin alpha, CN, drag_x, drag_y (in the plane, [N]).
+std::vector<std::string> planar_aero_columns();
+std::array<double, 6> planar_aero_row(const AppAeroPvtol& plant, const PvtolKinematics<double>& k);
 
 }  // namespace vtolkit::app

@@ -23,7 +23,13 @@
 
 namespace vtolkit::app {
 
-ControllerEntry cascade_entry();  // cascade_registration.cpp: the 6DOF cascade's keys and checks
+ControllerEntry cascade_entry();  // cascade_registration.cpp: the cascade's keys and checks
+// aero_cascade_pvtol_registration.cpp: the planar vehicle
+std::vector<std::string> aero_cascade_pvtol_columns(const Scenario& s);
+RunResult run_aero_cascade_pvtol(const Scenario& s, bool record, const RowSink* sink);
+std::unique_ptr<ControllerInstance> make_aero_cascade_pvtol(const Scenario& s);
+std::vector<ParamSpec> aero_cascade_pvtol_params();
+void aero_cascade_pvtol_finalize(Scenario& sc, const std::vector<std::string>& given, const FailAt& fail);
 
 namespace {
 
@@ -32,46 +38,11 @@ using namespace cascade_parts;
 using namespace param;
 
 
-/// The controller's coefficient model: the scenario's model.aero coefficient times aero_model_scale
-/// (1: exact knowledge; 0.8, 1.2: the model-mismatch rows of docs/chapter6.md). Multiplying by 1.0 is
-/// exact, so scale 1 is the plant's model bit for bit.
-struct ControllerAeroCoefficient {
-  AnyAeroCoefficient model;
-  double scale = 1.0;
-  template <class T>
-  T normal(const T& re, const T& s) const noexcept {
-    return model.normal(re, s) * T(scale);
-  }
-  aero::CoefficientJet<double> normal_jet(double re, double s, aero::JetOrder order = aero::JetOrder::second) const noexcept {
-    aero::CoefficientJet<double> j = model.normal_jet(re, s, order);
-    for (double* x : {&j.value, &j.d_re, &j.d_s, &j.d_re_re, &j.d_re_s, &j.d_s_s}) *x *= scale;
-    return j;
-  }
-};
-
-/// The same for the float twin: evaluated in double, rounded to float (the run-time model is a
-/// variant over the first-order model and a shared RBF network, both double).
-struct FloatAeroCoefficient {
-  ControllerAeroCoefficient model;
-  template <class T>
-  T normal(const T& re, const T& s) const noexcept {
-    return T(model.normal(double(re), double(s)));
-  }
-  aero::CoefficientJet<float> normal_jet(float re, float s, aero::JetOrder order = aero::JetOrder::second) const noexcept {
-    const aero::CoefficientJet<double> j = model.normal_jet(double(re), double(s), order);
-    return {float(j.value), float(j.d_re), float(j.d_s), float(j.d_re_re), float(j.d_re_s), float(j.d_s_s)};
-  }
-};
-
-template <class T>
-using CoefficientOf = std::conditional_t<std::is_same_v<T, float>, FloatAeroCoefficient, ControllerAeroCoefficient>;
-
-
 /// The controller of an aero-cascade scenario: the model's vehicle and (by default) its drag model.
 template <class VC, class Att>
 auto make_aero_cascade(const Scenario& s) {
   using T = scalar_of_t<VC>;
-  using Coefficient = CoefficientOf<T>;
+  using Coefficient = AeroCoefficientOf<T>;
   const ControllerConfig& cc = s.controller;
   const RigidBodyModelConfig& rb = *s.model.rigid_body;
   AeroCascade6Controller<T, VC, AnyThrustLaw<T>, Att, Coefficient> k;
@@ -95,10 +66,9 @@ auto make_aero_cascade(const Scenario& s) {
   const aero::NormalDragParams<double>& d = plant.drag;
   k.aero.drag = {T(d.density), T(d.viscosity), T(d.reference_area), T(d.reference_length), T(d.smoothing_speed),
                  d.reynolds};
-  AnyAeroCoefficient model = plant.coefficient;
-  if (const std::string& file = cc.text("aero_model_file"); !file.empty())  // validated by finalize
-    model.model = std::make_shared<const AppRbfNetwork>(load_rbf_model_file(file));
-  k.aero.coefficient = Coefficient{ControllerAeroCoefficient{model, cc.number("aero_model_scale")}};
+  // validated by finalize
+  k.aero.coefficient =
+      Coefficient{controller_aero_coefficient(plant.coefficient, cc.text("aero_model_file"), cc.number("aero_model_scale"))};
   k.wind = plant.wind.template cast<T>();
   k.method = cc.text("inversion") == "approximate" ? AeroInversionMethod::approximate : AeroInversionMethod::numerical;
   k.passes = int(cc.number("passes"));
@@ -193,20 +163,16 @@ ControllerEntry aero_cascade_entry() {
   ControllerEntry e;
   e.name = "aero-cascade";
   e.summary =
-      "The 6DOF cascade (Chapter 5, every key of controller.type cascade on symmetric-vtol) with the "
+      "The cascade (every key of controller.type cascade; the PVTOL's of Chapters 3-4 on pvtol, the 6DOF "
+      "one of Chapter 5 on symmetric-vtol) with the "
       "normal drag in the outer loop (Chapter 6): the closed-loop acceleration and its rate include "
       "the modelled drag A(v - wind, r3), and the inversion solves k r3d + A(v, r3d)/m = F for the "
       "thrust direction, numerically (Newton, implicit-function rates) or approximately (fixed-point "
       "passes). The drag model is the plant's model.aero; with model.aero.type none (or aero_model: "
-      "none) it is the drag-free cascade exactly.";
+      "none) it is the drag-free cascade exactly. On pvtol also velocity tracking (tracking: velocity).";
   e.thesis = "Ch. 6 (section 1.1: numerical vs approximate inverse; derived: docs/chapter6.md), on Ch. 5";
-  e.plants = {"symmetric-vtol"};
-  for (const ParamSpec& p : cascade.params)
-    if (p.applies_to("symmetric-vtol")) {
-      ParamSpec q = p;
-      q.plants.clear();  // the only plant of this controller
-      e.params.push_back(q);
-    }
+  e.plants = {"pvtol", "symmetric-vtol"};
+  e.params = cascade.params;  // with their plants (the PVTOL's epsilon, the 6DOF reference and attitude error)
   e.params.push_back(choice("inversion", "numerical", {"numerical", "approximate"},
                             "the thrust-direction inverse with the drag: Newton on the root of (6.4), "
                             "safeguarded by bisection (docs/chapter6.md section 5) | fixed-point passes "
@@ -217,6 +183,7 @@ ControllerEntry aero_cascade_entry() {
   e.params.push_back(choice("aero_model", "plant", {"plant", "none"},
                             "the drag model the controller inverts: the plant's model.aero (exact "
                             "knowledge) | none (the drag-free cascade)"));
+  for (const ParamSpec& p : aero_cascade_pvtol_params()) e.params.push_back(p);
   e.params.push_back(num("aero_model_scale", "1", "-",
                           "factor on the controller's normal-force coefficient CN against the plant's "
                           "(1: exact knowledge; 0.8, 1.2: model mismatch)", 0.0, false, 10.0));
@@ -227,6 +194,7 @@ ControllerEntry aero_cascade_entry() {
   e.finalize = [cascade_finalize = cascade.finalize](Scenario& sc, const std::vector<std::string>& given,
                                                      const FailAt& fail) {
     cascade_finalize(sc, given, fail);  // b0 < g, the 3D deflection, the reference keys
+    if (sc.model.type == "pvtol") aero_cascade_pvtol_finalize(sc, given, fail);
     const std::string file = sc.controller.text("aero_model_file");
     if (file.empty()) return;
     if (!sc.model.aero) fail("aero_model_file", "needs a model.aero (the file replaces the plant's coefficient model)");
@@ -242,7 +210,7 @@ ControllerEntry aero_cascade_entry() {
     }
     sc.controller.values["aero_model_file"].text = p.string();  // resolved once: campaigns copy the scenario
   };
-  e.diagnostic_columns = columns;
+  e.diagnostic_columns = [](const Scenario& s) { return s.model.type == "pvtol" ? aero_cascade_pvtol_columns(s) : columns(s); };
   using Reduce = RunQuantitySpec::Reduce;
   e.run_quantities = {
       {"inversion_iterations_mean", "-",
@@ -257,8 +225,10 @@ ControllerEntry aero_cascade_entry() {
        "inversion_converged", Reduce::count_below, 0.5},
       {"inversion_residual_max", "m/s^2", "max over the sampled rows of |k r3d + A(v, r3d)/m - F|",
        "inversion_residual", Reduce::max}};
-  e.run = run;
-  e.make = make;
+  e.run = [](const Scenario& s, bool record, const RowSink* sink) {
+    return s.model.type == "pvtol" ? run_aero_cascade_pvtol(s, record, sink) : run(s, record, sink);
+  };
+  e.make = [](const Scenario& s) { return s.model.type == "pvtol" ? make_aero_cascade_pvtol(s) : make(s); };
   return e;
 }
 

@@ -252,7 +252,10 @@ const std::vector<NumericKey>& numeric_keys() {
       {"model.epsilon", [](Scenario& s, double v) { s.model.epsilon = v; }},
       // 6DOF models (vtol6, symmetric-vtol): the rigid-body parameters; symmetric-vtol has no
       // inertia.yy (Iyy = Ixx, kept so by inertia.xx)
-      {"model.mass", [](Scenario& s, double v) { Rb::model(s).mass = v; }},
+      {"model.mass", [](Scenario& s, double v) {
+         if (s.model.type == "pvtol") s.model.mass = v;  // the drag's A/m (docs/chapter6.md section 11)
+         else Rb::model(s).mass = v;
+       }},
       {"model.inertia.xx",
        [](Scenario& s, double v) {
          Rb::model(s).Ixx = v;
@@ -522,6 +525,20 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
       AeroModelConfig aero = parse_aero_config(v, P.source(), [&](const YAML::Node& at, const std::string& key,
                                                                   const std::string& message) { P.fail(at, key, message); });
       if (aero.enabled()) sc.model.aero = std::make_shared<const AeroModelConfig>(std::move(aero));
+    } else if (spec->name == "pvtol") {  // the planar cylinder vehicle (docs/chapter6.md section 11)
+      auto fail = [&](const YAML::Node& at, const std::string& key, const std::string& message) {
+        P.fail(at, key, message);
+      };
+      AeroModelConfig aero = parse_aero_config(v, P.source(), fail);
+      if (aero.enabled()) {
+        if (!v.count("gravity"))
+          fail(v.at("aero.type"), "model.gravity",
+               "missing: model.aero is in SI units (rho, S, Re from m/s), so the PVTOL must be too; set "
+               "gravity (9.81 m/s^2), the default 1 is the normalised PVTOL");
+        sc.model.aero = std::make_shared<const AeroModelConfig>(std::move(aero));
+      } else if (v.count("mass")) {
+        fail(v.at("mass"), "model.mass", "has no effect without model.aero (the PVTOL's inputs are per unit mass)");
+      }
     }
   }
   {  // controller: the registered type's parameters for this model, defaults filled in
