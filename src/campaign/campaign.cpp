@@ -120,6 +120,12 @@ std::vector<double> sample_run(const CampaignSpec& c, std::uint64_t i) {
       case SamplerSpec::Kind::normal: out.push_back(s.mean + s.std * rs.normal()); break;
       case SamplerSpec::Kind::list: out.push_back(s.values[i % s.values.size()]); break;
       case SamplerSpec::Kind::states: {
+        const std::size_t n = s.state_keys.size();
+        if (n && s.state_table.size() == s.states.size() * n) {  // indexed: O(keys) per run
+          const double* row = s.state_table.data() + (i % s.states.size()) * n;
+          out.insert(out.end(), row, row + n);
+          break;
+        }
         const auto& st = s.states[i % s.states.size()];
         for (const auto& k : s.keys()) {
           double v = 0;

@@ -24,6 +24,12 @@ struct SamplerSpec {
   std::vector<double> values;        ///< list
   /// states: explicit initial states, each a map key -> value (unset entries 0)
   std::vector<std::vector<std::pair<std::string, double>>> states;
+  /// states, indexed once by index_states(): the keys in first-seen order and the values as a
+  /// states.size() x state_keys.size() table (row-major, unset 0), so that sampling run i costs
+  /// O(keys), not O(all states) (the sampler was quadratic in the number of runs).
+  std::vector<std::string> state_keys;
+  std::vector<double> state_table;
+  void index_states();
   // thesis-3.64: |lambda| <= position_radius, |sigma| <= velocity_radius, |theta| <= theta_max,
   // |omega| <= omega_max; reading "radius-angle" (uniform in radius and in angle: r = R u; the
   // default, as it reproduces Table 3.1) or "area" (uniform over the discs: r = R sqrt(u)).

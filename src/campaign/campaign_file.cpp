@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -106,7 +107,8 @@ std::vector<std::string> SamplerSpec::keys() const {
     case Kind::normal:
     case Kind::list: return {key};
     case Kind::states: {
-      std::vector<std::string> k;
+      if (!state_keys.empty() || states.empty()) return state_keys;
+      std::vector<std::string> k;  // not indexed (a spec built by hand): the same order
       std::set<std::string> seen;
       for (const auto& st : states)
         for (const auto& [name, v] : st)
@@ -115,6 +117,17 @@ std::vector<std::string> SamplerSpec::keys() const {
     }
   }
   return {};
+}
+
+void SamplerSpec::index_states() {
+  state_keys.clear();
+  std::map<std::string, std::size_t> column;
+  for (const auto& st : states)
+    for (const auto& [name, v] : st)
+      if (column.emplace(name, state_keys.size()).second) state_keys.push_back(name);
+  state_table.assign(states.size() * state_keys.size(), 0.0);
+  for (std::size_t r = 0; r < states.size(); ++r)
+    for (const auto& [name, v] : states[r]) state_table[r * state_keys.size() + column.at(name)] = v;  // last wins
 }
 
 std::vector<std::string> CampaignSpec::sampled_keys() const {
@@ -315,6 +328,7 @@ CampaignSpec load_campaign_impl(const std::string& path, const std::vector<Overr
           }
           sp.states.push_back(st);
         }
+        sp.index_states();
         if (!c.runs) c.runs = sp.states.size();
       } else {
         fail(path, n["type"], at + ".type", "unknown sampler \"" + type + "\"; expected one of: " + kSamplerTypes);

@@ -654,6 +654,30 @@ TEST(Thesis6dofSampler, DrawsDependOnlyOnSeedAndRun) {
   EXPECT_NE(sample_run(sampler_6dof(thesis_6dof(false), 6), 17), a);
 }
 
+TEST(StatesSampler, IndexedTableGivesEachStatesValuesInFirstSeenKeyOrder) {
+  // states with different key sets (unset entries 0), read through the index built at load
+  // (O(keys) per run) and, for a spec without it, through the per-run key lookup
+  SamplerSpec sp;
+  sp.kind = SamplerSpec::Kind::states;
+  sp.states = {{{"initial_state.theta", 0.5}, {"initial_state.x", 1.0}},
+               {{"initial_state.x", -2.0}},
+               {{"initial_state.omega", 0.25}, {"initial_state.theta", -1.0}}};
+  CampaignSpec unindexed;
+  unindexed.sampling = {sp};
+  unindexed.runs = 7;
+  sp.index_states();
+  CampaignSpec indexed = unindexed;
+  indexed.sampling = {sp};
+  const std::vector<std::string> keys = {"initial_state.theta", "initial_state.x", "initial_state.omega"};
+  EXPECT_EQ(indexed.sampled_keys(), keys);
+  EXPECT_EQ(unindexed.sampled_keys(), keys);
+  const std::vector<std::vector<double>> expected = {{0.5, 1.0, 0.0}, {0.0, -2.0, 0.0}, {-1.0, 0.0, 0.25}};
+  for (std::uint64_t i = 0; i < 7; ++i) {
+    EXPECT_EQ(sample_run(indexed, i), expected[i % 3]) << "run " << i;
+    EXPECT_EQ(sample_run(unindexed, i), expected[i % 3]) << "run " << i;
+  }
+}
+
 // --- numeric scenario keys of the 6DOF models -------------------------------------------------
 
 constexpr const char* kSymmetric = R"(model: {type: symmetric-vtol, mass: 2.0, gravity: 9.81, inertia: {xx: 0.05, zz: 0.03}, eccentricity: 0.2}
