@@ -195,6 +195,8 @@ ControllerEntry aero_cascade_entry() {
                                                      const FailAt& fail) {
     cascade_finalize(sc, given, fail);  // b0 < g, the 3D deflection, the reference keys
     if (sc.model.type == "pvtol") aero_cascade_pvtol_finalize(sc, given, fail);
+    if (!sc.model.aero && std::find(given.begin(), given.end(), "aero_model_scale") != given.end())
+      fail("aero_model_scale", "needs a model.aero (it scales the controller's copy of the plant's CN)");
     const std::string file = sc.controller.text("aero_model_file");
     if (file.empty()) return;
     if (!sc.model.aero) fail("aero_model_file", "needs a model.aero (the file replaces the plant's coefficient model)");

@@ -31,6 +31,18 @@ std::vector<double> diagnostics(const ApproximateLinearisationOutput<double>& o)
   return {o.u1, o.memory_rate.xi1, o.v.x(), o.v.y()};
 }
 
+/// The gains must make s^4 + k4 s^3 + k3 s^2 + k2 s + k1 Hurwitz (positive coefficients are not
+/// enough): Routh-Hurwitz for a quartic with positive coefficients, k4 k3 > k2 and
+/// k4 k3 k2 > k2^2 + k4^2 k1.
+void finalize(Scenario& sc, const std::vector<std::string>&, const FailAt& fail) {
+  const ControllerConfig& c = sc.controller;
+  const double k1 = c.number("gains.k1"), k2 = c.number("gains.k2"), k3 = c.number("gains.k3"),
+               k4 = c.number("gains.k4");
+  if (!(k4 * k3 > k2) || !(k4 * k3 * k2 > k2 * k2 + k4 * k4 * k1))
+    fail("gains", "s^4 + k4 s^3 + k3 s^2 + k2 s + k1 is not Hurwitz (Routh-Hurwitz needs k4 k3 > k2 and "
+                  "k4 k3 k2 > k2^2 + k4^2 k1): the linearised error would not decay");
+}
+
 }  // namespace
 
 ControllerEntry approximate_linearisation_entry() {
@@ -50,6 +62,7 @@ ControllerEntry approximate_linearisation_entry() {
               positive("gains.k3", "6", "1/s^2", "s^2 coefficient"),
               positive("gains.k4", "4", "1/s", "s^3 coefficient (default (s + 1)^4)"),
               positive("gravity", "model.gravity", "m/s^2", "g assumed by the controller")};
+  e.finalize = finalize;
   e.diagnostic_columns = [](const Scenario&) { return columns(); };
   e.run = [](const Scenario& s, bool record, const RowSink* sink) {
     return run_closed_loop<PvtolAppPlant>(s, make<double>(s), record,

@@ -54,7 +54,11 @@ void finalize(Scenario& sc, const std::vector<std::string>& given, const FailAt&
   if (!has("gains.kv")) c.values["gains.kv"].number = 5.6 * p.mass / kPaperMass;
   if (!has("gains.kR")) c.values["gains.kR"].number = 8.81 * p.inertia.x() / kPaperIxx;
   if (!has("gains.kOmega")) c.values["gains.kOmega"].number = 2.54 * p.inertia.x() / kPaperIxx;
-  cascade_parts::check_reference_keys(c, given, fail);
+  // reference.yaw (the heading b1d) applies to every reference type; the rest must fit the type
+  std::vector<std::string> path_keys;
+  for (const auto& k : given)
+    if (k != "reference.yaw") path_keys.push_back(k);
+  cascade_parts::check_reference_keys(c, path_keys, fail);
 }
 
 }  // namespace

@@ -317,7 +317,7 @@ const std::vector<NumericKey>& numeric_keys() {
 }
 
 /// The table entry of a numeric key. With a model type, the model and initial_state sections are
-/// looked up in that model's components (model.mass exists for vtol6, not for the PVTOL); without
+/// looked up in that model's components (model.inertia.* exists for vtol6, not for the PVTOL); without
 /// one, and for the other sections, in the first component of the section that has the key.
 const ParamSpec* spec_of(const std::string& key, const std::string& model_type = "",
                          const std::string& controller_type = "") {
@@ -691,6 +691,8 @@ std::string set_scenario_number(Scenario& s, const std::string& key, double valu
   if (!entry) return "not a numeric scenario key";
   if (key.rfind("model.aero.", 0) == 0 && !s.model.aero)
     return "model.aero.type is none: there is no aerodynamic model whose " + key.substr(11) + " to set";
+  if (key == "model.mass" && s.model.type == "pvtol" && !s.model.aero)  // as the file and --set refuse it
+    return "model.mass of the PVTOL is the drag's A/m only: it has no effect without model.aero";
   const bool model_key = key.rfind("model.", 0) == 0;
   const bool state_key = key.rfind("initial_state.", 0) == 0;
   const ParamSpec* p = spec_of(key, s.model.type);

@@ -829,11 +829,19 @@ TEST(ScenarioNumbers6dof, PvtolKeysStillSetThePvtolState) {
     EXPECT_NE(set_scenario_number(s, key, 0.5).find("not a numeric scenario key for model pvtol"),
               std::string::npos);
   }
-  // model.mass is the PVTOL's too (the drag's A/m, docs/chapter6.md section 11), and stays planar
-  EXPECT_EQ(set_scenario_number(s, "model.mass", 0.5), "");
-  EXPECT_EQ(s.model.mass, 0.5);
-  EXPECT_FALSE(s.initial_state.rigid_body);
+  // model.mass is the PVTOL's only with model.aero (the drag's A/m, docs/chapter6.md section 11):
+  // without it a sampled mass would change nothing, so it is refused, as the file and --set refuse it
+  EXPECT_NE(set_scenario_number(s, "model.mass", 0.5).find("no effect without model.aero"), std::string::npos);
   EXPECT_FALSE(s.model.rigid_body);
+  Scenario a = load_scenario_text(R"(model: {type: pvtol, gravity: 9.81, mass: 2.0, aero: {type: first-order, table: fit-a}}
+controller: {type: cascade}
+initial_state: {theta: 0.5}
+simulation: {duration: 1, sample_period: 0.1}
+)", "pvtol_aero.yaml");
+  EXPECT_EQ(set_scenario_number(a, "model.mass", 0.5), "");
+  EXPECT_EQ(a.model.mass, 0.5);
+  EXPECT_FALSE(a.initial_state.rigid_body);
+  EXPECT_FALSE(a.model.rigid_body);
   EXPECT_EQ(set_scenario_number(s, "model.nothing", 0.5), "not a numeric scenario key");
 }
 

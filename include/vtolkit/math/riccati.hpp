@@ -10,7 +10,10 @@
 // of it, which the Schur method needs; the sign iteration needs only LU factorisations, is
 // backward stable enough for the small, well-conditioned hover designs here, and converges
 // quadratically whenever H has no imaginary-axis eigenvalues, i.e. whenever a stabilising solution
-// exists ((A, B) stabilisable, (A, Q) detectable). The residual is returned and checked; the
+// exists ((A, B) stabilisable, (A, Q) detectable). Solving only the first block row needs W12
+// invertible, which holds for a controllable (A, B) (every hover design here); a stabilisable but
+// uncontrollable pair makes it singular and the design is refused, never given a wrong gain. The
+// residual is returned and checked; the
 // tests compare P with SciPy's solve_continuous_are. Written by hand because no packaged C++
 // library of the toolchain solves it (SLICOT is Fortran and not packaged here).
 // A design-time computation in double (dynamic-size Eigen inside, so it allocates); the laws
