@@ -40,10 +40,21 @@ endif()
 if(VTOLKIT_WERROR)
   target_compile_options(vtolkit_warnings INTERFACE -Werror)
 endif()
-if(VTOLKIT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+# The sanitizer build (`cmake --preset sanitize`) uses clang++: its UBSan has float-cast-overflow,
+# which GCC's lacks, libFuzzer comes with it, and at -O1 -gline-tables-only it compiles this code
+# about 3.5x faster than g++ -O2 -g (CPU time of src/registry/cascade_registration.cpp: 65 s
+# against 224 s), which is most of CI's time.
+set(VTOLKIT_SANITIZERS address,undefined)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(VTOLKIT_SANITIZERS address,undefined,float-cast-overflow)
 endif()
+if(VTOLKIT_SANITIZE)
+  add_compile_options(-fsanitize=${VTOLKIT_SANITIZERS} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${VTOLKIT_SANITIZERS})
+endif()
+include(CMakeDependentOption)
+cmake_dependent_option(VTOLKIT_FUZZ "Build the libFuzzer harnesses of the parsers (fuzz/)" ON
+  "VTOLKIT_SANITIZE;CMAKE_CXX_COMPILER_ID STREQUAL \"Clang\"" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -70,6 +81,16 @@ add_library(vtolkit_app STATIC ${VTOLKIT_SOURCES})
 target_include_directories(vtolkit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vtolkit_app PUBLIC vtolkit_sim yaml-cpp TBB::tbb PRIVATE vtolkit_warnings ${CMAKE_DL_LIBS})
 set_target_properties(vtolkit_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(VTOLKIT_FUZZ)
+  # Coverage feedback for the fuzzers (fuzz/): the parsers, the parameter table and the plant keys.
+  # Not the per-controller registrations (src/registry/*_registration.cpp): they hold the closed
+  # loops the sanitizer tests run, which the counters would slow; their checks still run under
+  # ASan + UBSan when fuzzed, only without coverage guidance.
+  file(GLOB VTOLKIT_FUZZED_SOURCES src/scenario/*.cpp src/registry/parameters.cpp
+       src/registry/registry.cpp src/registry/plant_registry.cpp src/aero/aero_config.cpp
+       src/aero/aero_model_file.cpp src/aero/aero_samples.cpp src/campaign/campaign_file.cpp)
+  set_source_files_properties(${VTOLKIT_FUZZED_SOURCES} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()
 
 # No path of this tree is compiled in: `vtolkit reproduce` finds scenarios/ and scripts/ at run
 # time (src/reproduce/data_dir.cpp): VTOLKIT_DATA_DIR, else ../share/vtolkit of an installed
@@ -122,4 +143,7 @@ if(VTOLKIT_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists
 endif()
 if(VTOLKIT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(VTOLKIT_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -24,10 +24,13 @@ test-sanitize: deps
 	cmake --build --preset sanitize -j $(JOBS)
 	ctest --preset sanitize
 
-# libFuzzer harnesses of the parsers (fuzz/), FUZZ_SECONDS per harness; `make test` runs 6 s each.
+# libFuzzer harnesses of the parsers (fuzz/, built in the sanitizer tree), FUZZ_SECONDS per
+# harness; `make test-sanitize` runs them 6 s each.
 FUZZ_SECONDS ?= 300
 fuzz: deps
-	JOBS=$(JOBS) ./fuzz/run.sh $(FUZZ_SECONDS) build/fuzz
+	cmake --preset sanitize >/dev/null
+	cmake --build --preset sanitize -j $(JOBS) --target fuzzers
+	./fuzz/run.sh $(FUZZ_SECONDS) build/sanitize/fuzz
 
 bench: build
 	./build/release/bench/vtolkit_bench --benchmark_min_time=0.2

@@ -1,22 +1,26 @@
 #!/usr/bin/env bash
-# Build the libFuzzer harnesses (clang++, ASan + UBSan + float-cast-overflow) in BUILD_DIR, make
-# the seed corpus (the repository's scenario, campaign and aero CSV files, copied at build time,
-# plus --set seeds and the dictionary from the parameter table), replay every kept regression
-# input (fuzz/regressions/HARNESS/*), then fuzz each harness for SECONDS.
-#   fuzz/run.sh [SECONDS=10] [BUILD_DIR=build/fuzz]
-# ctest runs it as fuzz_short (`make test`); `make fuzz` runs it for longer. New crashes are
-# written to BUILD_DIR/crashes/HARNESS/: reduce, then keep them in fuzz/regressions/HARNESS/.
+# Run the libFuzzer harnesses (clang++, ASan + UBSan + float-cast-overflow) that the sanitizer
+# build (`cmake --preset sanitize`) puts in BUILD_DIR: make the seed corpus (the repository's
+# scenario, campaign and aero CSV files, copied at run time, plus --set seeds and the dictionary
+# from the parameter table), replay every kept regression input (fuzz/regressions/HARNESS/*), then
+# fuzz each harness for SECONDS.
+#   fuzz/run.sh [SECONDS=10] [BUILD_DIR=build/sanitize/fuzz]
+# ctest runs it as fuzz_short (`make test-sanitize`); `make fuzz` builds the harnesses and runs it
+# for longer. New crashes are written to BUILD_DIR/crashes/HARNESS/: reduce, then keep them in
+# fuzz/regressions/HARNESS/.
 set -euo pipefail
 seconds=${1:-10}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
-build=${2:-$root/build/fuzz}
-jobs=${JOBS:-2}
+build=${2:-$root/build/sanitize/fuzz}
 
-if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S "$here" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ >/dev/null
-fi
-cmake --build "$build" -j "$jobs"
+for h in make_seeds scenario_fuzzer override_fuzzer campaign_fuzzer aero_csv_fuzzer; do
+  if [ ! -x "$build/$h" ]; then
+    echo "fuzz/run.sh: $build/$h is missing: build the harnesses first" \
+         "(cmake --preset sanitize && cmake --build --preset sanitize --target fuzzers)" >&2
+    exit 2
+  fi
+done
 
 corpus=$build/corpus
 rm -rf "$corpus"

@@ -47,13 +47,12 @@ add_executable(vtolkit_firmware_tests firmware/firmware_input_test.cpp)
 target_link_libraries(vtolkit_firmware_tests PRIVATE vtolkit_core GTest::gtest_main vtolkit_warnings)
 gtest_discover_tests(vtolkit_firmware_tests DISCOVERY_TIMEOUT 60)
 
-# Fuzzing (fuzz/run.sh): builds the libFuzzer harnesses with clang++ (ASan + UBSan including
-# float-cast-overflow) in their own build directory, replays every kept regression input and fuzzes
-# each of the four parsers for 6 s (about 75 s with the build on a quiet 2-core machine). Not in the sanitizer
-# configuration: the harnesses are sanitized themselves, and `make test` has run them already.
-if(NOT VTOLKIT_SANITIZE)
+# Fuzzing (fuzz/run.sh), in the sanitizer build only (VTOLKIT_FUZZ: clang++, whose harnesses are
+# built there with the rest): replays every kept regression input and fuzzes each of the four
+# parsers for 6 s.
+if(VTOLKIT_FUZZ)
   add_test(NAME fuzz_short
     COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run.sh 6 ${CMAKE_BINARY_DIR}/fuzz
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(fuzz_short PROPERTIES TIMEOUT 900)
+  set_tests_properties(fuzz_short PROPERTIES TIMEOUT 600)
 endif()

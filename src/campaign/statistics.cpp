@@ -383,7 +383,7 @@ SummaryResult summarize_runs(const SummaryRequest& rq) {
       const Moments& mo = mom[g];
       const double half = mo.n > 1 ? t95(mo.n) * mo.sd() / std::sqrt(mo.n) : NAN;
       cj["metrics"][rq.metrics[m]] = {{"n", mo.n},
-                                      {"mean", num(mo.n ? mo.mean : NAN)},
+                                      {"mean", num(mo.n > 0 ? mo.mean : NAN)},
                                       {"mean_ci95", {num(mo.mean - half), num(mo.mean + half)}},
                                       {"sd", num(mo.sd())},
                                       {"median", num(median[g])},
@@ -437,13 +437,13 @@ SummaryResult summarize_runs(const SummaryRequest& rq) {
             {"b_wins", p.b_wins},
             {"a_wins", p.a_wins},
             {"ties", p.ties},
-            {"b_win_percent", num(p.n ? 100 * p.b_wins / p.n : NAN)},
+            {"b_win_percent", num(p.n > 0 ? 100 * p.b_wins / p.n : NAN)},
             {"b_win_percent_ci95", {num(100 * lo), num(100 * hi)}},
             {"sign_test_p", num(pv)},
-            {"mean_difference", num(p.diff.n ? p.diff.mean : NAN)},
+            {"mean_difference", num(p.diff.n > 0 ? p.diff.mean : NAN)},
             {"mean_difference_ci95", {num(p.diff.mean - half), num(p.diff.mean + half)}}};
         std::snprintf(line, sizeof line, "%-14s %7s%% [%6s, %6s]%% %10s %12s [%10s, %10s] %6.0f %8.0f\n",
-                      rq.metrics[m].c_str(), fmt(p.n ? 100 * p.b_wins / p.n : NAN, 3).c_str(),
+                      rq.metrics[m].c_str(), fmt(p.n > 0 ? 100 * p.b_wins / p.n : NAN, 3).c_str(),
                       fmt(100 * lo, 3).c_str(), fmt(100 * hi, 3).c_str(), fmt(pv, 2).c_str(),
                       fmt(p.diff.mean).c_str(), fmt(p.diff.mean - half).c_str(),
                       fmt(p.diff.mean + half).c_str(), p.n, p.excluded);
