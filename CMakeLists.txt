@@ -109,7 +109,14 @@ install(TARGETS vtolkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ru
 set(VTOLKIT_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/vtolkit)
 install(DIRECTORY scenarios DESTINATION ${VTOLKIT_DATA_INSTALL_DIR} COMPONENT runtime)
 install(DIRECTORY scripts/ DESTINATION ${VTOLKIT_DATA_INSTALL_DIR}/scripts COMPONENT runtime
-  FILES_MATCHING PATTERN "plot_*.py" PATTERN "__pycache__" EXCLUDE)
+  FILES_MATCHING PATTERN "plot_*.py" PATTERN "report.py" PATTERN "__pycache__" EXCLUDE)
+# `vtolkit report` (docs/report.md): the page's own script and style, and three.js as `npm ci` put it
+# in web/node_modules (scripts/install-deps.sh), in the same layout under share/vtolkit/web
+install(DIRECTORY web/src DESTINATION ${VTOLKIT_DATA_INSTALL_DIR}/web COMPONENT runtime)
+install(FILES web/node_modules/three/build/three.module.min.js
+  DESTINATION ${VTOLKIT_DATA_INSTALL_DIR}/web/node_modules/three/build COMPONENT runtime OPTIONAL)
+install(FILES web/node_modules/three/LICENSE web/node_modules/three/package.json
+  DESTINATION ${VTOLKIT_DATA_INSTALL_DIR}/web/node_modules/three COMPONENT runtime OPTIONAL)
 install(DIRECTORY python/vtolkit DESTINATION ${VTOLKIT_DATA_INSTALL_DIR}/python COMPONENT runtime
   FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 

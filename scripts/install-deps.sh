@@ -13,7 +13,12 @@ packages=(
   # firmware: Cortex-M4F cross toolchain (C++ headers for Eigen) and the QEMU it runs under (docs/firmware.md)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   clang libfuzzer-14-dev  # fuzz/ (libFuzzer of Debian's clang 14)
+  # `vtolkit report` (docs/report.md): the headless browser that tests the page (tests/report)
+  chromium chromium-driver python3-selenium
 )
+# npm, for the page's pinned JavaScript (web/package-lock.json): Debian's, unless an npm is there
+# already (a Node.js installed from elsewhere brings its own, and conflicts with Debian's npm)
+if ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -22,8 +27,23 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# The page's JavaScript, from the npm registry at the versions of web/package-lock.json (`npm ci`),
+# into web/node_modules; again only when the lock file changed since the last install.
+install_web() {
+  local web
+  web="$(cd "$(dirname "${BASH_SOURCE[0]}")/../web" && pwd)"
+  if [ -f "$web/node_modules/three/build/three.module.min.js" ] \
+     && [ "$web/node_modules/.package-lock.json" -nt "$web/package-lock.json" ]; then
+    echo "install-deps: web/node_modules up to date"
+    return 0
+  fi
+  echo "install-deps: npm ci in web/"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
+  install_web
   exit 0
 fi
 
@@ -35,3 +55,4 @@ if ! $SUDO apt-get install -y --no-install-recommends "${missing[@]}"; then
   $SUDO apt-get update
   $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
 fi
+install_web

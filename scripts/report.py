@@ -425,6 +425,8 @@ def main(argv):
             fail(a.output, "is a directory")
         if a.max_frames < 2:
             fail("<command line>", f"--max-frames: {a.max_frames} (expected at least 2)")
+        if os.path.exists(a.output) and os.path.exists(a.input) and os.path.samefile(a.output, a.input):
+            fail(a.output, "is the input; choose another output")
         data = load_input(a.input, a.vtolkit, a.replay, a.max_frames)
         html = render(data, a.web_dir)
         write_atomically(a.output, html)

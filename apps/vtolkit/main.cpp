@@ -4,12 +4,14 @@
 //   mpirun -n N vtolkit mc ...   (or srun: the runs shared among the ranks, docs/cluster.md)
 //   vtolkit reproduce NAME [--output-dir DIR] [--plot] [--threads N] [--runs N]
 //   vtolkit list
+//   vtolkit report RUN_OR_CAMPAIGN -o report.html [--replay 0,3,17|all] (scripts/report.py, docs/report.md)
 //   vtolkit aero fit DATA.csv [--centres NxM] [--ridge R] [-o model.yaml] (apps/vtolkit/aero_command.cpp)
 // Exit status: 0 success; 2 bad input (file:line:col: key: message on stderr, nothing written);
 // 3 the simulation ended early (diverged, singular or max_steps: outputs hold the run up to then);
 // 4 an output could not be written (a full disk, a file-size limit: the message says which file);
 // 130 a campaign was interrupted (SIGINT/SIGTERM): finished rows are kept, --resume continues.
 #include <CLI/CLI.hpp>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -30,6 +32,7 @@
 #include "io/run_output.hpp"
 #include "registry/parameters.hpp"
 #include "registry/registry.hpp"
+#include "reproduce/data_dir.hpp"
 #include "reproduce/reproduce.hpp"
 #if VTOLKIT_HAVE_MPI
 #include "campaign/campaign_mpi.hpp"
@@ -262,6 +265,39 @@ int cmd_reproduce(const std::string& name, const std::string& out_dir, bool plot
   return 0;
 }
 
+/// A word for /bin/sh: single-quoted, its own single quotes closed, escaped and reopened.
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// `vtolkit report`: the page is written by scripts/report.py of the data directory (Debian's
+/// python3, the standard library only), which re-runs the replayed runs with this binary. Its
+/// messages go straight to stderr; its exit status is passed on (2 bad input, nothing written).
+int cmd_report(const std::string& input, const std::string& output, const std::string& replay,
+               unsigned max_frames) {
+  namespace fs = std::filesystem;
+  check_output_target(output);
+  const fs::path data = find_data_dir();
+  const fs::path script = data / "scripts" / "report.py";
+  std::error_code ec;
+  if (!fs::is_regular_file(script, ec)) throw std::runtime_error(script.string() + ": missing (the report generator)");
+  const fs::path self = fs::canonical("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot locate the vtolkit binary (/proc/self/exe)");
+  std::string cmd = shell_quote(default_python()) + " " + shell_quote(script.string()) + " " + shell_quote(input) +
+                    " -o " + shell_quote(output) + " --vtolkit " + shell_quote(self.string()) + " --web-dir " +
+                    shell_quote((data / "web").string());
+  if (!replay.empty()) cmd += " --replay " + shell_quote(replay);
+  if (max_frames) cmd += " --max-frames " + std::to_string(max_frames);
+  std::cout << std::flush;
+  const int status = std::system(cmd.c_str());
+  if (status == -1 || !WIFEXITED(status)) throw std::runtime_error("cannot run " + default_python() + " " + script.string());
+  const int code = WEXITSTATUS(status);
+  if (code == 127) throw std::runtime_error(default_python() + ": not found (set VTOLKIT_PYTHON)");
+  return code == 0 ? 0 : code == kExitBadInput ? kExitBadInput : 1;
+}
+
 /// A default scenario of a controller on a plant (for the column lists of `vtolkit list`).
 std::optional<Scenario> default_scenario(const std::string& plant, const std::string& controller,
                                          const std::string& extra) {
@@ -383,6 +419,17 @@ int main(int argc, char** argv) {
   mc->add_option("--threads", threads, "worker threads (default: all cores)");
   mc->add_flag("--resume", resume, "complete an interrupted campaign without re-running finished runs");
 
+  std::string report_input, report_output, report_replay;
+  unsigned report_frames = 0;
+  auto* report = app.add_subcommand("report", "write a self-contained HTML report of a campaign or a run (docs/report.md)");
+  report->add_option("input", report_input, "a campaign output directory (vtolkit mc), a run CSV (vtolkit run -o) or a scenario YAML")
+      ->required();
+  report->add_option("-o,--output", report_output, "the HTML file to write")->required();
+  report->add_option("--replay", report_replay,
+                     "campaign runs to replay, e.g. 0,3,17, or all (default: the first runs and each controller's "
+                     "largest first metric)");
+  report->add_option("--max-frames", report_frames, "samples kept per replayed trajectory (default 400)");
+
   AeroCommand aero(app);
 
   try {
@@ -424,6 +471,7 @@ int main(int argc, char** argv) {
     if (list->parsed()) return cmd_list();
     if (mc->parsed()) return cmd_mc(campaign_file, mc_sets, out_dir, threads, resume);
     if (rep->parsed()) return cmd_reproduce(repro_name, repro_dir, repro_plot, repro_threads, repro_runs);
+    if (report->parsed()) return cmd_report(report_input, report_output, report_replay, report_frames);
     if (aero.parsed()) return aero.run(argc, argv);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
