@@ -191,7 +191,9 @@ class Replay2D {  // the PVTOL in its vertical plane: body, thrust vector, path,
     const extra = tr.reference ? [tr.reference] : [];
     this.b = bounds(tr.x, tr.y, extra);
     this.umax = Math.max(1e-9, ...tr.u1.map(Math.abs));
+    this.vehicleVisible = true;
   }
+  setVehicleVisible(v) { this.vehicleVisible = v; }
   draw(t) {
     const { c, g, tr, b } = this;
     const W = c.width, H = c.height, pad = 50;
@@ -217,6 +219,9 @@ class Replay2D {  // the PVTOL in its vertical plane: body, thrust vector, path,
     }
     // the body: a bar with two rotors, rotated by theta; thrust along (-sin theta, cos theta)
     const th = tr.theta[i], x = tr.x[i], y = tr.y[i];
+    g.fillStyle = "#1d232b"; g.font = "14px system-ui, sans-serif";
+    g.fillText(`t = ${tr.t[i].toFixed(2)} s   u1 = ${tr.u1[i].toPrecision(3)}   theta = ${th.toPrecision(3)} rad`, 12, 22);
+    if (!this.vehicleVisible) return;
     const half = 0.08 * b.span * s + 12;
     const ex = [Math.cos(th), -Math.sin(th)], ey = [-Math.sin(th), -Math.cos(th)];  // screen y is down
     const [px, py] = P(x, y);
@@ -230,10 +235,6 @@ class Replay2D {  // the PVTOL in its vertical plane: body, thrust vector, path,
     }
     const len = (0.6 * tr.u1[i] / this.umax) * (half * 2);
     arrow(g, px, py, px + len * ey[0], py + len * ey[1], "#c9303a");
-    g.fillStyle = "#1d232b"; g.font = "14px system-ui, sans-serif";
-    g.fillText(`t = ${tr.t[i].toFixed(2)} s   u1 = ${tr.u1[i].toPrecision(3)}   theta = ${th.toPrecision(3)} rad`, 12, 22);
-    g.fillStyle = "#56606b";
-    g.fillText("path (CG)   \u2014 thrust (red)   \u2295 reference (control point set-point)", 12, H - 12);
   }
 }
 
@@ -247,12 +248,32 @@ function arrow(g, x0, y0, x1, y1, color) {
   g.lineTo(x1 - h * ux + 0.5 * h * uy, y1 - h * uy - 0.5 * h * ux); g.closePath(); g.fill();
 }
 
+let renderer3d = null;  // one WebGL context for every 6DOF replay (a browser allows only a few)
+let materials3d = null;  // shared by every 6DOF replay, so that their shaders are compiled once
+function materials() {
+  if (!materials3d) materials3d = {
+    path: new THREE.LineBasicMaterial({ color: 0xc5ccd4 }),
+    trail: new THREE.LineBasicMaterial({ color: 0x1f6fb4 }),
+    ref: new THREE.LineDashedMaterial({ color: 0xe0701a, dashSize: 1, gapSize: 0.6 }),
+    refMarker: new THREE.MeshLambertMaterial({ color: 0xe0701a }),
+    duct: new THREE.MeshLambertMaterial({ color: 0x2b3440, side: THREE.DoubleSide }),
+    core: new THREE.MeshLambertMaterial({ color: 0x1f6fb4 }),
+    nose: new THREE.MeshLambertMaterial({ color: 0x2a9a46 }),
+  };
+  return materials3d;
+}
+
 class Replay3D {  // the 6DOF rigid body (z up): body, thrust vector along body z, path, reference
   constructor(canvas, tr) {
     this.tr = tr;
-    const r = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-    r.setSize(canvas.width, canvas.height, false);
+    if (!renderer3d || renderer3d.domElement !== canvas) {
+      if (renderer3d) renderer3d.dispose();
+      renderer3d = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+      renderer3d.setSize(canvas.width, canvas.height, false);
+    }
+    const r = renderer3d;
     this.r = r;
+    const M = materials();
     const scene = new THREE.Scene();
     scene.background = new THREE.Color(0xffffff);
     this.scene = scene;
@@ -269,24 +290,24 @@ class Replay3D {  // the 6DOF rigid body (z up): body, thrust vector along body 
     const sun = new THREE.DirectionalLight(0xffffff, 1.6); sun.position.set(1, -2, 3); scene.add(sun);
     const grid = new THREE.GridHelper(span * 1.6, 16, 0xb8bec6, 0xe3e6ea);
     grid.rotation.x = Math.PI / 2; grid.position.set(centre.x, centre.y, box.min.z - 0.05 * span); scene.add(grid);
-    scene.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts), new THREE.LineBasicMaterial({ color: 0xc5ccd4 })));
-    this.trail = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts), new THREE.LineBasicMaterial({ color: 0x1f6fb4, linewidth: 2 }));
+    scene.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts), M.path));
+    this.trail = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts), M.trail);
     scene.add(this.trail);
     if (hasRef) {
-      const refLine = new THREE.Line(new THREE.BufferGeometry().setFromPoints(refs),
-                                     new THREE.LineDashedMaterial({ color: 0xe0701a, dashSize: span / 40, gapSize: span / 60 }));
-      refLine.computeLineDistances(); scene.add(refLine);
-      this.refMarker = new THREE.Mesh(new THREE.SphereGeometry(span * 0.025, 16, 12), new THREE.MeshLambertMaterial({ color: 0xe0701a }));
+      // dashes of span/40 (the material's are 1 and 0.6): the line distances scaled instead
+      const refLine = new THREE.Line(new THREE.BufferGeometry().setFromPoints(refs.map((p) => p.clone().multiplyScalar(40 / span))), M.ref);
+      refLine.computeLineDistances(); refLine.scale.setScalar(span / 40); scene.add(refLine);
+      this.refMarker = new THREE.Mesh(new THREE.SphereGeometry(span * 0.025, 16, 12), M.refMarker);
       scene.add(this.refMarker);
     }
     // the vehicle: a duct (ring) around a centre body, its axis the body z axis; thrust arrow on it
     const body = new THREE.Group();
-    const s = span * 0.07;
-    const duct = new THREE.Mesh(new THREE.CylinderGeometry(s, s, s * 0.6, 32, 1, true), new THREE.MeshLambertMaterial({ color: 0x2b3440, side: THREE.DoubleSide }));
+    const s = span * 0.09;
+    const duct = new THREE.Mesh(new THREE.CylinderGeometry(s, s, s * 0.6, 32, 1, true), M.duct);
     duct.rotation.x = Math.PI / 2; body.add(duct);
-    const core = new THREE.Mesh(new THREE.BoxGeometry(s * 0.5, s * 0.5, s * 1.0), new THREE.MeshLambertMaterial({ color: 0x1f6fb4 }));
+    const core = new THREE.Mesh(new THREE.BoxGeometry(s * 0.5, s * 0.5, s * 1.0), M.core);
     body.add(core);
-    const nose = new THREE.Mesh(new THREE.BoxGeometry(s * 1.4, s * 0.15, s * 0.15), new THREE.MeshLambertMaterial({ color: 0x2a9a46 }));
+    const nose = new THREE.Mesh(new THREE.BoxGeometry(s * 1.4, s * 0.15, s * 0.15), M.nose);
     nose.position.x = s * 0.7; body.add(nose);  // body x axis
     this.tmax = Math.max(1e-9, ...tr.T_z.map(Math.abs));
     this.thrust = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(0, 0, 0), s * 3, 0xc9303a, s * 0.6, s * 0.35);
@@ -301,17 +322,25 @@ class Replay3D {  // the 6DOF rigid body (z up): body, thrust vector along body 
     this.placeCamera();
     // drag to orbit about the path's centre
     let drag = null;
-    canvas.addEventListener("pointerdown", (e) => { drag = [e.clientX, e.clientY]; canvas.setPointerCapture(e.pointerId); });
-    canvas.addEventListener("pointerup", () => { drag = null; });
+    this.listeners = new AbortController();
+    const opt = { signal: this.listeners.signal };
+    canvas.addEventListener("pointerdown", (e) => { drag = [e.clientX, e.clientY]; canvas.setPointerCapture(e.pointerId); }, opt);
+    canvas.addEventListener("pointerup", () => { drag = null; }, opt);
     canvas.addEventListener("pointermove", (e) => {
       if (!drag) return;
       this.azimuth -= (e.clientX - drag[0]) * 0.01;
       this.elevation = Math.max(-1.4, Math.min(1.4, this.elevation + (e.clientY - drag[1]) * 0.01));
       drag = [e.clientX, e.clientY]; this.placeCamera(); this.draw(this.lastT);
-    });
+    }, opt);
   }
+  dispose() {  // the scene's buffers; the renderer and its context stay for the next replay
+    this.listeners.abort();
+    // geometries only: a material kept keeps its compiled shader program for the next replay
+    this.scene.traverse((o) => { if (o.geometry) o.geometry.dispose(); });
+  }
+  setVehicleVisible(v) { this.body.visible = v; }
   placeCamera() {
-    const d = this.span * 2.2, c = this.centre;
+    const d = this.span * 1.9, c = this.centre;
     this.cam.position.set(c.x + d * Math.cos(this.elevation) * Math.cos(this.azimuth),
                           c.y + d * Math.cos(this.elevation) * Math.sin(this.azimuth), c.z + d * Math.sin(this.elevation));
     this.cam.lookAt(c);
@@ -328,6 +357,12 @@ class Replay3D {  // the 6DOF rigid body (z up): body, thrust vector along body 
     if (this.refMarker) this.refMarker.position.set(tr.ref_x[i], tr.ref_y[i], tr.ref_z[i]);
     this.r.render(this.scene, this.cam);
   }
+}
+
+function legend(kind) {
+  return el("p", { class: "meta", text: kind === "6dof"
+    ? "3D, z up (drag to turn): the path of the centre of gravity (grey, blue so far), the vehicle (duct, body, green body x axis), its thrust vector T_z along the body z axis (red, scaled to the run's largest), the control point's reference (orange: dashed path, ball now)."
+    : "The vertical plane: the path of the centre of gravity (grey, blue so far), the vehicle (bar with two rotors) at angle theta, its thrust u1 (red arrow, scaled to the run's largest |u1|), the set-point of the control point (orange; none when the controller tracks a velocity)." });
 }
 
 function replaySection() {
@@ -356,12 +391,14 @@ function replaySection() {
     tlabel.textContent = `t = ${t.toFixed(2)} s`;
     view.draw(t);
   }
+  const canvases = {};  // one canvas per kind of view, kept across choices (and its WebGL context)
   function choose(i) {
     cur = replays[i];
-    holder.replaceChildren();
-    const canvas = el("canvas", { id: "replay-view", width: 900, height: 520 });
-    holder.append(canvas);
-    view = cur.trajectory.kind === "6dof" ? new Replay3D(canvas, cur.trajectory) : new Replay2D(canvas, cur.trajectory);
+    const kind = cur.trajectory.kind;
+    if (!canvases[kind]) canvases[kind] = el("canvas", { id: "replay-view", width: 900, height: 520 });
+    if (holder.firstChild !== canvases[kind]) holder.replaceChildren(canvases[kind], legend(kind));
+    if (view && view.dispose) view.dispose();
+    view = kind === "6dof" ? new Replay3D(canvases[kind], cur.trajectory) : new Replay2D(canvases[kind], cur.trajectory);
     const d = duration();
     speed.replaceChildren();
     const base = Math.max(1, d / 12);  // a run plays in about 12 s at 1x
@@ -393,6 +430,7 @@ function replaySection() {
     choose: (i) => { pause(); select.value = String(i); choose(i); },
     seek: (v) => { pause(); setT(v); return t; },
     play: playNow, pause, time: () => t, replays: replays.length,
+    showVehicle: (v) => { view.setVehicleVisible(v); view.draw(t); },
     range: () => [cur.trajectory.t[0], cur.trajectory.t[cur.trajectory.t.length - 1]],
   };
 }
