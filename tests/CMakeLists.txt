@@ -26,6 +26,15 @@ add_test(NAME cli_tests
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT
   "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>;VTOLKIT_MPI=${VTOLKIT_MPI};VTOLKIT_SANITIZE=${VTOLKIT_SANITIZE}")
 
+# The page of `vtolkit report` in headless Chromium (chromedriver, python3-selenium), network
+# disabled (tests/report, docs/report.md). Not in the sanitizer build: it tests the page, not C++.
+if(NOT VTOLKIT_SANITIZE)
+  add_test(NAME report_page_tests
+    COMMAND ${VTOLKIT_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/report
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(report_page_tests PROPERTIES TIMEOUT 240 ENVIRONMENT "VTOLKIT_BIN=$<TARGET_FILE:vtolkit>")
+endif()
+
 # The installed package: install into a temporary prefix, build tests/package/consumer against it
 # with find_package(vtolkit), and run the installed CLI with the source tree out of reach.
 add_test(NAME package_tests

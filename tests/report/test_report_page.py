@@ -30,8 +30,11 @@ from cli_support import run_cli  # noqa: E402
 CHROMIUM = shutil.which("chromium")
 CHROMEDRIVER = shutil.which("chromedriver")
 
-pytestmark = pytest.mark.skipif(not CHROMIUM or not CHROMEDRIVER,
-                                reason="chromium and chromium-driver are needed (scripts/install-deps.sh)")
+
+@pytest.fixture(scope="module", autouse=True)
+def chromium_present():
+    if not CHROMIUM or not CHROMEDRIVER:
+        pytest.fail("chromium and chromedriver are needed (Debian's chromium, chromium-driver: scripts/install-deps.sh)")
 
 
 def campaign(tmp: Path, name: str, campaign_file: str, *sets: str) -> Path:
