@@ -178,6 +178,11 @@ function lowerIndex(ts, t) {  // last i with ts[i] <= t
   return a;
 }
 
+function medianAbs(v) {  // the scale of a thrust arrow: the run's median |thrust| (about hover)
+  const a = v.map(Math.abs).sort((x, y) => x - y);
+  return Math.max(a[a.length >> 1], 1e-9 * (a[a.length - 1] || 1), 1e-300);
+}
+
 function bounds(xs, ys, extra) {
   let x0 = Math.min(...xs), x1 = Math.max(...xs), y0 = Math.min(...ys), y1 = Math.max(...ys);
   for (const [x, y] of extra) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); }
@@ -190,7 +195,7 @@ class Replay2D {  // the PVTOL in its vertical plane: body, thrust vector, path,
     this.c = canvas; this.g = canvas.getContext("2d"); this.tr = tr;
     const extra = tr.reference ? [tr.reference] : [];
     this.b = bounds(tr.x, tr.y, extra);
-    this.umax = Math.max(1e-9, ...tr.u1.map(Math.abs));
+    this.uref = medianAbs(tr.u1);
     this.vehicleVisible = true;
   }
   setVehicleVisible(v) { this.vehicleVisible = v; }
@@ -233,7 +238,7 @@ class Replay2D {  // the PVTOL in its vertical plane: body, thrust vector, path,
       g.ellipse(px + sgn * half * ex[0] + 6 * ey[0], py + sgn * half * ex[1] + 6 * ey[1], 14, 4, -th, 0, 2 * Math.PI);
       g.fill();
     }
-    const len = (0.6 * tr.u1[i] / this.umax) * (half * 2);
+    const len = Math.max(-3, Math.min(3, tr.u1[i] / this.uref)) * 0.5 * half;  // hover thrust: half the bar
     arrow(g, px, py, px + len * ey[0], py + len * ey[1], "#c9303a");
   }
 }
@@ -309,7 +314,7 @@ class Replay3D {  // the 6DOF rigid body (z up): body, thrust vector along body 
     body.add(core);
     const nose = new THREE.Mesh(new THREE.BoxGeometry(s * 1.4, s * 0.15, s * 0.15), M.nose);
     nose.position.x = s * 0.7; body.add(nose);  // body x axis
-    this.tmax = Math.max(1e-9, ...tr.T_z.map(Math.abs));
+    this.tref = medianAbs(tr.T_z);
     this.thrust = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(0, 0, 0), s * 3, 0xc9303a, s * 0.6, s * 0.35);
     body.add(this.thrust);
     scene.add(body);
@@ -350,7 +355,7 @@ class Replay3D {  // the 6DOF rigid body (z up): body, thrust vector along body 
     const tr = this.tr, i = lowerIndex(tr.t, t);
     this.body.position.set(tr.x[i], tr.y[i], tr.z[i]);
     this.body.quaternion.set(tr.qx[i], tr.qy[i], tr.qz[i], tr.qw[i]).normalize();  // body to world
-    const len = this.s * 4 * tr.T_z[i] / this.tmax;
+    const len = this.s * 2.5 * Math.max(-3, Math.min(3, tr.T_z[i] / this.tref));  // hover thrust: 2.5 duct radii
     this.thrust.setDirection(new THREE.Vector3(0, 0, len >= 0 ? 1 : -1));
     this.thrust.setLength(Math.max(Math.abs(len), 1e-6), this.s * 0.6, this.s * 0.35);
     this.trail.geometry.setDrawRange(0, i + 1);
@@ -361,8 +366,8 @@ class Replay3D {  // the 6DOF rigid body (z up): body, thrust vector along body 
 
 function legend(kind) {
   return el("p", { class: "meta", text: kind === "6dof"
-    ? "3D, z up (drag to turn): the path of the centre of gravity (grey, blue so far), the vehicle (duct, body, green body x axis), its thrust vector T_z along the body z axis (red, scaled to the run's largest), the control point's reference (orange: dashed path, ball now)."
-    : "The vertical plane: the path of the centre of gravity (grey, blue so far), the vehicle (bar with two rotors) at angle theta, its thrust u1 (red arrow, scaled to the run's largest |u1|), the set-point of the control point (orange; none when the controller tracks a velocity)." });
+    ? "3D, z up (drag to turn): the path of the centre of gravity (grey, blue so far), the vehicle (duct, body, green body x axis), its thrust vector T_z along the body z axis (red; the run's median thrust, about hover, is 2.5 duct radii, drawn up to 3 times that), the control point's reference (orange: dashed path, ball now)."
+    : "The vertical plane: the path of the centre of gravity (grey, blue so far), the vehicle (bar with two rotors) at angle theta, its thrust u1 (red arrow; the run's median |u1|, about hover, is half the bar, drawn up to 3 times that), the set-point of the control point (orange; none when the controller tracks a velocity)." });
 }
 
 function replaySection() {
@@ -424,7 +429,12 @@ function replaySection() {
   scrub.addEventListener("input", () => { pause(); const ts = cur.trajectory.t; setT(ts[0] + duration() * Number(scrub.value) / 1000); });
   select.addEventListener("change", () => { pause(); choose(Number(select.value)); });
   speed.addEventListener("change", () => { rate = Number(speed.value); });
-  choose(0);
+  // a link can name the replay and the moment: report.html#replay=2&t=0.4 (t a fraction of the run)
+  const hash = new URLSearchParams(location.hash.slice(1));
+  const first = Math.min(replays.length - 1, Math.max(0, Number(hash.get("replay")) || 0));
+  select.value = String(first);
+  choose(first);
+  if (hash.has("t")) { const ts = cur.trajectory.t; setT(ts[0] + duration() * Math.min(1, Math.max(0, Number(hash.get("t")) || 0))); }
   // for scripted use (tests/report): choose a replay, seek, play, pause
   window.vtolkitReport = {
     choose: (i) => { pause(); select.value = String(i); choose(i); },
