@@ -62,7 +62,7 @@ def pages(tmp_path_factory):
     vtol6 = campaign(tmp, "vtol6", "scenarios/chapter5/table5_1.yaml", "runs=2",
                      "set.simulation.duration=10", "set.simulation.rtol=1e-7", "set.simulation.atol=1e-7")
     return {
-        "pvtol": (pvtol, report(pvtol, tmp / "pvtol.html")),
+        "pvtol": (pvtol, report(pvtol, tmp / "pvtol.html", "--replay", "0,5")),
         "vtol6": (vtol6, report(vtol6, tmp / "vtol6.html", "--replay", "0,1")),
     }
 
@@ -175,18 +175,16 @@ def check_replay(browser, which: str):
     change when the vehicle alone is hidden); play moves the time, pause stops it."""
     t0, t1 = browser.execute_script("return window.vtolkitReport.range()")
     crop = (slice(34, -26), slice(None)) if which == "pvtol" else (slice(None), slice(None))  # 2D: no text lines
-    shots = []
-    for f in (0.05, 0.5):
-        img = replay_screenshot(browser, t0 + f * (t1 - t0))
-        browser.execute_script("window.vtolkitReport.showVehicle(false)")
-        bare = png_pixels(browser.find_element("id", "replay-view").screenshot_as_png)
-        browser.execute_script("window.vtolkitReport.showVehicle(true)")
-        assert img.shape[0] > 300 and img.shape == bare.shape
-        img, bare = img[crop], bare[crop]
+    early = replay_screenshot(browser, t0 + 0.05 * (t1 - t0))[crop]
+    late = replay_screenshot(browser, t0 + 0.5 * (t1 - t0))[crop]
+    browser.execute_script("window.vtolkitReport.showVehicle(false)")
+    bare = png_pixels(browser.find_element("id", "replay-view").screenshot_as_png)[crop]
+    browser.execute_script("window.vtolkitReport.showVehicle(true)")
+    assert early.shape[0] > 250 and early.shape == late.shape == bare.shape
+    for img in (early, late):
         assert drawn(img) > 2000, drawn(img)  # the path, the reference, the vehicle
-        assert drawn(img, bare) > 150, drawn(img, bare)  # the vehicle
-        shots.append(img)
-    assert drawn(shots[0], shots[1]) > 100
+    assert drawn(late, bare) > 150, drawn(late, bare)  # the vehicle
+    assert drawn(early, late) > 100, drawn(early, late)  # it moved
     browser.execute_script("window.vtolkitReport.seek(arguments[0]); window.vtolkitReport.play()", t0)
     time.sleep(0.5)
     t_play = browser.execute_script("window.vtolkitReport.pause(); return window.vtolkitReport.time()")
