@@ -197,32 +197,33 @@ def rerun_agrees(row_metrics, summary):
     return differ
 
 
-def choose_runs(spec, runs, controllers, metric, count):
-    """Run indices to replay: the spec's list, 'all', or by default the first runs and, for each
-    controller, the run with the largest value of the first metric (the outliers a reader looks for)."""
+def choose_runs(selection, runs, controllers, metric, count):
+    """Run indices to replay: a list of indices, 'all', or by default the first runs and, for each
+    controller, the run with the largest value of the first metric (the outliers a reader looks
+    for), `count` runs at most."""
     indices = sorted({r["run"] for r in runs})
-    if spec == "all":
+    if selection == "all":
         return indices
-    if spec:
+    if selection:
         chosen = []
-        for part in spec.split(","):
+        for part in selection.split(","):
             try:
                 i = int(part)
             except ValueError:
                 raise BadInput(f"<command line>: --replay: {part!r} is not a run index (expected e.g. 0,3,17 or all)")
             if i not in indices:
-                raise BadInput(f"<command line>: --replay: run {i} is not in runs.csv (runs 0..{indices[-1]})")
+                raise BadInput(f"<command line>: --replay: run {i} is not in runs.csv (runs {indices[0]}..{indices[-1]})")
             chosen.append(i)
         return sorted(set(chosen))
-    chosen = indices[: max(1, count - len(controllers))]
-    if metric:
-        for c in controllers:
-            rows = [r for r in runs if r["controller"] == c and r["metrics"].get(metric) is not None]
-            if rows:
-                worst = max(rows, key=lambda r: r["metrics"][metric])
-                if worst["run"] not in chosen:
-                    chosen.append(worst["run"])
-    return sorted(chosen)[:max(count, 1)] if len(chosen) > count else sorted(chosen)
+    first = indices[: max(1, count - len(controllers))]
+    worst = []
+    for c in controllers if metric else []:
+        rows = [r for r in runs if r["controller"] == c and r["metrics"].get(metric) is not None]
+        if rows:
+            w = max(rows, key=lambda r: r["metrics"][metric])["run"]
+            if w not in first and w not in worst:
+                worst.append(w)
+    return sorted(first + worst[: max(0, count - len(first))])
 
 
 def load_campaign(directory, binary, replay_spec, max_frames):
