@@ -279,6 +279,9 @@ def load_campaign(directory, binary, replay_spec, max_frames):
                 row = by_key.get((i, c))
                 if row is None:
                     continue
+                if row["status"] in ("invalid", "failed"):  # no run to replay: its message says why
+                    print(f"{PROG}: warning: run {i} ({c}) is {row['status']}; not replayed", file=sys.stderr)
+                    continue
                 text = scenarios[c]
                 cols, run_summary = rerun(binary, text, row["sampled"].items(), tmp, f"run{i}_{len(replays)}")
                 differ = rerun_agrees(row["metrics"], run_summary)

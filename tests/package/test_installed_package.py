@@ -149,6 +149,20 @@ def test_the_installed_cli_reproduces_fig3_6_with_the_source_tree_hidden(prefix,
             assert read_rows(f) == read_rows(ref / f.name), f.name
 
 
+def test_the_installed_cli_writes_a_report_page_with_the_source_tree_hidden(prefix, tmp_path):
+    """`vtolkit report` runs the installed scripts/report.py with the installed web/ (docs/report.md),
+    for a 2D page (the page's own script) and a 6DOF one (three.js, installed from web/node_modules)."""
+    work = tmp_path / "elsewhere"
+    work.mkdir()
+    data = prefix / "share/vtolkit"
+    for scenario, page in (("scenarios/thesis/fig3_6.yaml", "pvtol.html"), ("scenarios/chapter5/helix.yaml", "helix.html")):
+        r = run([prefix / "bin/vtolkit", "report", data / scenario, "-o", page], cwd=work, env=clean_env(HOME=str(tmp_path)))
+        assert r.returncode == 0, r.stdout + r.stderr
+        text = (work / page).read_text()
+        assert 'id="vtolkit-data"' in text and str(SOURCE) not in r.stdout + r.stderr
+    assert "data:text/javascript;base64," in (work / "helix.html").read_text()
+
+
 def test_without_its_data_the_cli_says_where_it_looked_and_writes_nothing(prefix, tmp_path):
     bare = tmp_path / "bare"
     (bare / "bin").mkdir(parents=True)

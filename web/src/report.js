@@ -423,7 +423,11 @@ function replaySection() {
     if (t >= ts[ts.length - 1]) { pause(); return; }
     requestAnimationFrame(frame);
   }
-  function playNow() { if (playing) return; playing = true; last = null; play.textContent = "Pause"; requestAnimationFrame(frame); }
+  function playNow() {
+    if (playing) return;
+    const ts = cur.trajectory.t;
+    if (t >= ts[ts.length - 1]) setT(ts[0]);  // at the end: from the start again
+    playing = true; last = null; play.textContent = "Pause"; requestAnimationFrame(frame); }
   function pause() { playing = false; play.textContent = "Play"; }
   play.addEventListener("click", () => (playing ? pause() : playNow()));
   scrub.addEventListener("input", () => { pause(); const ts = cur.trajectory.t; setT(ts[0] + duration() * Number(scrub.value) / 1000); });
