@@ -452,4 +452,5 @@ function replaySection() {
 header();
 replaySection();
 if (data.kind === "campaign") { campaignSummary(); histograms(); } else runSummary();
+app.append(el("p", { class: "meta", text: "Written by vtolkit report (docs/report.md)." + (has3d ? ` The 3D replay uses three.js r${THREE.REVISION} (MIT licence, inlined).` : "") }));
 document.body.dataset.ready = "1";
