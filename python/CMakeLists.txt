@@ -27,6 +27,7 @@ set_target_properties(vtolkit_python PROPERTIES
 set(VTOLKIT_PY_SOURCES
   vtolkit/__init__.py
   vtolkit/_campaign.py
+  vtolkit/_progress.py
   vtolkit/_errors.py
   vtolkit/_scenario.py
   vtolkit/_result.py

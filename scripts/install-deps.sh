@@ -13,6 +13,11 @@ packages=(
   # firmware: Cortex-M4F cross toolchain (C++ headers for Eigen) and the QEMU it runs under (docs/firmware.md)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   clang libfuzzer-14-dev  # fuzz/ (libFuzzer of Debian's clang 14)
+  # docs site (make docs: Doxygen XML -> breathe, MyST pages, Python autodoc) and the executed notebooks
+  doxygen python3-sphinx python3-breathe python3-myst-parser
+  jupyter-nbconvert python3-nbconvert python3-nbformat python3-ipykernel
+  python3-pandas python3-tqdm  # optional Python conveniences (Result.to_pandas, progress bars)
+  python3-pip python3-setuptools python3-wheel  # pip install --no-build-isolation . (pyproject.toml)
 )
 
 missing=()

@@ -362,8 +362,11 @@ py::list components() {
 }
 
 /// Set from Python (another thread) to interrupt a running campaign, as SIGINT does for `vtolkit mc`.
+/// Polled from Python (the progress bar) while the C++ runs without the GIL: the current
+/// campaign's runs written and total, and how many campaigns have started.
 struct StopFlag {
   std::atomic<bool> stop{false};
+  ProgressCounters counters;
 };
 
 py::dict campaign(const std::string& file, const std::vector<std::string>& sets,
@@ -383,6 +386,7 @@ py::dict campaign(const std::string& file, const std::vector<std::string>& sets,
     o.resume = resume;
     o.progress = progress;
     o.stop = &flag.stop;
+    o.counters = &flag.counters;
     r = run_campaign(spec, o);
   }
   py::dict d;
@@ -526,7 +530,12 @@ PYBIND11_MODULE(_core, m) {
   py::class_<StopFlag, std::shared_ptr<StopFlag>>(m, "StopFlag", "Interrupts a running campaign")
       .def(py::init<>())
       .def("set", [](StopFlag& f) { f.stop.store(true); })
-      .def("is_set", [](const StopFlag& f) { return f.stop.load(); });
+      .def("is_set", [](const StopFlag& f) { return f.stop.load(); })
+      .def("progress",
+           [](const StopFlag& f) {
+             return py::make_tuple(f.counters.stage.load(), f.counters.done.load(), f.counters.total.load());
+           },
+           "(campaigns started, runs written of the current one, its total runs)");
   m.def("campaign", &campaign, py::arg("file"), py::arg("sets"), py::arg("output_dir"),
         py::arg("threads"), py::arg("resume"), py::arg("progress"), py::arg("stop"),
         "Run (or resume) a campaign file with the campaign engine of `vtolkit mc`, without the GIL");
@@ -563,11 +572,13 @@ PYBIND11_MODULE(_core, m) {
         "CSV column names of a run of this scenario");
   m.def(
       "reproduce",
-      [](const std::string& name, const std::string& output_dir, bool plot, unsigned threads) {
+      [](const std::string& name, const std::string& output_dir, bool plot, unsigned threads,
+         std::shared_ptr<StopFlag> flag) {
         ReproduceOptions o;
         o.output_dir = output_dir;
         o.plot = plot;
         o.threads = threads;
+        if (flag) o.counters = &flag->counters;
         ReproduceResult r;
         {
           py::gil_scoped_release release;
@@ -580,6 +591,7 @@ PYBIND11_MODULE(_core, m) {
         return d;
       },
       py::arg("name"), py::arg("output_dir") = "", py::arg("plot") = true, py::arg("threads") = 0,
+      py::arg("progress") = nullptr,
       "Run a thesis reproduction as `vtolkit reproduce NAME [--plot]` does");
   m.def("reproductions",
         [] {

@@ -72,12 +72,19 @@ def simulate(scenario, /, **overrides):
     return Result(run)
 
 
-def reproduce(name, output_dir="", *, plot=True, threads=0):
+def reproduce(name, output_dir="", *, plot=True, threads=0, progress=None):
     """Reproduce a thesis figure or table as ``vtolkit reproduce NAME [--plot]`` does: runs its
     scenario or campaign variants, writes CSVs/JSON (and PNGs with ``plot=True``) under
     `output_dir` (default out/reproduce/NAME) and returns a dict with ``output_dir``, ``files``
-    and ``report`` (the printed comparison). Names: see :func:`reproductions`."""
-    return _require_core().reproduce(name, str(output_dir), plot, threads)
+    and ``report`` (the printed comparison). Names: see :func:`reproductions`.
+
+    `progress`: a bar per campaign the reproduction runs, as for :func:`campaign` (``None``:
+    only when stderr is a terminal; ``True``: always, e.g. in Jupyter; ``False``: never)."""
+    from . import _progress
+    core = _require_core()
+    flag = core.StopFlag()
+    return _progress.run_polled(lambda: core.reproduce(name, str(output_dir), plot, threads, flag),
+                                flag, _progress.wanted(progress), name)
 
 
 def reproductions():

@@ -3,11 +3,10 @@
 import csv
 import json
 import os
-import threading
 
 import numpy as np
 
-from . import _scenario
+from . import _progress, _scenario
 
 
 def read_runs_csv(path):
@@ -25,6 +24,15 @@ def read_runs_csv(path):
         except ValueError:
             out[name] = np.array(values, dtype=str)
     return out
+
+
+def _require_pandas(what):
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError(f"{what} needs pandas, which is not importable ({e}); on Debian: "
+                          "apt-get install python3-pandas (scripts/install-deps.sh installs it)") from e
+    return pandas
 
 
 class CampaignResult:
@@ -64,18 +72,54 @@ class CampaignResult:
                 self._summary = json.load(f)
         return self._summary
 
+    @property
+    def success(self):
+        """True when every run was done and summary.json written (as SciPy's ``success``; runs
+        that diverged are results of the campaign, counted in ``message``)."""
+        return bool(self.complete)
+
+    @property
+    def message(self):
+        """What happened, in words: complete or interrupted, and the runs whose status is not ok."""
+        if not self.complete:
+            return (f"interrupted after {self.runs_done} of {self.run_count} runs "
+                    f"(rows kept in {self.runs_csv}; resume with resume=True)")
+        status = self.runs.get("status")
+        failed = {}
+        if status is not None:
+            for s in status:
+                if s != "ok":
+                    failed[s] = failed.get(s, 0) + 1
+        text = (f"complete: {self.run_count} runs x {len(self.controllers)} controllers "
+                f"in {self.seconds:.3g} s")
+        if failed:
+            text += "; runs not ok: " + ", ".join(f"{n} {s}" for s, n in sorted(failed.items()))
+        return text
+
+    def to_pandas(self):
+        """runs.csv as a pandas DataFrame (one row per run and controller, the file's column
+        order; numeric columns float with NaN for empty fields). Needs pandas."""
+        pd = _require_pandas("CampaignResult.to_pandas()")
+        runs = self.runs
+        return pd.DataFrame({c: runs[c] for c in runs}, columns=list(runs))
+
     def __repr__(self):
         state = "complete" if self.complete else f"interrupted after {self.runs_done} runs"
         return (f"<vtolkit.CampaignResult {self.name!r}: {self.run_count} runs x "
                 f"{len(self.controllers)} controllers, {state}, in {self.output_dir}>")
 
 
-def campaign(campaign_file, /, output_dir=None, *, threads=0, resume=False, progress=False,
+def campaign(campaign_file, /, output_dir=None, *, threads=0, resume=False, progress=None,
              **overrides):
     """Run (or, with ``resume=True``, complete) a campaign file as ``vtolkit mc`` does: the same
     sampling (counter-based, so results do not depend on `threads`), the same parallel engine
     (all cores by default) and the same files in `output_dir` (default ``out/mc/NAME``).
     Overrides are the CLI's ``--set`` (dotted keys or nested dicts, as for simulate()).
+
+    `progress`: a progress bar (tqdm: the notebook widget in Jupyter, text on stderr in a
+    terminal). ``None`` (default): only when stderr is a terminal; ``True``: always (e.g. in
+    Jupyter); ``False``: never. Without tqdm, ``True`` falls back to the engine's own bar on a
+    terminal's stderr.
 
     The C++ runs without the GIL in a worker thread; Ctrl-C (KeyboardInterrupt) stops the
     campaign as SIGINT stops ``vtolkit mc`` (finished rows stay in runs.csv.partial; resume with
@@ -86,24 +130,11 @@ def campaign(campaign_file, /, output_dir=None, *, threads=0, resume=False, prog
     path = os.fspath(campaign_file)
     sets = _scenario.override_sets(overrides)
     stop = core.StopFlag()
-    box = {}
+    show = _progress.wanted(progress)
+    engine_bar = show and _progress.tqdm_class() is None
 
     def work():
-        try:
-            box["outcome"] = core.campaign(path, sets, "" if output_dir is None else os.fspath(output_dir),
-                                           int(threads), bool(resume), bool(progress), stop)
-        except BaseException as e:  # noqa: BLE001 (re-raised in the caller's thread)
-            box["error"] = e
+        return core.campaign(path, sets, "" if output_dir is None else os.fspath(output_dir),
+                             int(threads), bool(resume), engine_bar, stop)
 
-    worker = threading.Thread(target=work, name="vtolkit-campaign", daemon=True)
-    worker.start()
-    try:
-        while worker.is_alive():
-            worker.join(0.1)
-    except KeyboardInterrupt:
-        stop.set()
-        worker.join()
-        raise
-    if "error" in box:
-        raise box["error"]
-    return CampaignResult(box["outcome"])
+    return CampaignResult(_progress.run_polled(work, stop, show and not engine_bar, "campaign"))

@@ -84,6 +84,51 @@ class Result:
         return self.status == "ok"
 
     @property
+    def success(self):
+        """True when the run reached the end of the simulation (``status == "ok"``), as SciPy's
+        ``OptimizeResult.success``."""
+        return self.ok
+
+    @property
+    def message(self):
+        """Why the run ended, in words (the summary's ``message`` when the run failed)."""
+        text = self.metadata.get("message")
+        if text:
+            return text
+        if self.ok:
+            return f"the run reached the end of the simulation, t = {self.t_end:g} s"
+        return f"the run ended with status {self.status} at t = {self.t_end:g} s"
+
+    def to_pandas(self):
+        """The run as a pandas DataFrame: one row per output time, the CSV's columns in order
+        (a copy; ``df.attrs`` holds ``status``, ``t_end``, ``label`` and the ``metrics``).
+        Needs pandas."""
+        from ._campaign import _require_pandas
+        pd = _require_pandas("Result.to_pandas()")
+        df = pd.DataFrame(np.array(self.data), columns=list(self.columns))
+        df.attrs.update(status=self.status, t_end=self.t_end, label=self.label,
+                        metrics=dict(self.metrics))
+        return df
+
+    def plot(self, kind="auto", **kwargs):
+        """The figure of this run (a matplotlib Figure; vtolkit.plot): ``"auto"`` picks
+        ``time_histories`` (the PVTOL cascade, Figs 3.4-3.6), ``cascade6_histories`` (the 6DOF
+        cascade) or ``states`` (any other run: every state and input against time). Any other
+        `kind` names a function of vtolkit.plot taking runs (``path``, ``path3d``,
+        ``virtual_control_plane``, ...); `kwargs` go to it."""
+        from . import plot
+        if kind == "auto":
+            if all(c in self for c in plot.TIME_HISTORY_COLUMNS):
+                kind = "time_histories"
+            elif all(c in self for c in plot.CASCADE6_COLUMNS):
+                kind = "cascade6_histories"
+            else:
+                kind = "states"
+        if kind not in plot.RUN_FIGURES:
+            raise ValueError(f"unknown plot kind {kind!r}; kinds: auto, {', '.join(plot.RUN_FIGURES)}")
+        return getattr(plot, kind)(self, **kwargs)
+
+    @property
     def t_end(self):
         return self.metadata["t_end"]
 

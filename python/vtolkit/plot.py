@@ -969,3 +969,49 @@ def path3d(results, *, every=None, tmax=None, title=None, fig=None):
     if title:
         ax.set_title(title)
     return fig
+
+
+# ---------------------------------------------------------------------------------------------
+# any run: its columns against time
+# ---------------------------------------------------------------------------------------------
+
+def states(results, columns=None, *, tmax=None, ncols=4, title=None, fig=None):
+    """Columns of runs against time, one small axes per column, one colour per run: `columns`
+    (default every column of the first run but ``t``). The figure Result.plot() draws for a run
+    that has neither the PVTOL nor the 6DOF cascade's columns."""
+    runs = _runs(results)
+    if columns is None:
+        columns = [c for c in runs[0].columns if c != "t"]
+    columns = list(columns)
+    if not columns:
+        raise InputError(f"{runs[0].where}: no columns to plot")
+    for r in runs:
+        _need(r, ["t"] + columns, "the time histories of its columns")
+    ncols = max(1, min(int(ncols), len(columns)))
+    nrows = -(-len(columns) // ncols)
+    fig = _new_figure(fig, figsize=(3.2 * ncols, 2.2 * nrows + 0.6), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(nrows, ncols, sharex=True, squeeze=False)).ravel()
+    for i, r in enumerate(runs):
+        t = r["t"]
+        keep = t <= tmax if tmax is not None else np.ones_like(t, dtype=bool)
+        for ax, c in zip(axes, columns):
+            ax.plot(t[keep], np.asarray(r[c])[keep], color=f"C{i}", label=r.label)
+    for ax, c in zip(axes, columns):
+        ax.set_title(c, fontsize=9)
+        ax.grid(True, alpha=0.3)
+    for ax in axes[len(columns):]:
+        ax.set_visible(False)
+    for ax in axes[max(0, len(columns) - ncols):len(columns)]:
+        ax.set_xlabel("t [s]")
+    if len(runs) > 1:
+        axes[0].legend(fontsize=7)
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+# The figures of runs, by name (Result.plot(kind)).
+RUN_FIGURES = ("time_histories", "path", "virtual_control_plane", "cascade6_histories", "path3d", "states")
+
+__all__ += ["cascade6_histories", "path3d", "states", "RUN_FIGURES", "CASCADE6_COLUMNS",
+            "TIME_HISTORY_COLUMNS"]

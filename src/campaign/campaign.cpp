@@ -436,6 +436,11 @@ CampaignOutcome CampaignOutput::finish() {
 CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
   CampaignOutput output(c, o);
   const std::uint64_t start = output.first_run();
+  if (o.counters) {
+    o.counters->total.store(c.runs);
+    o.counters->done.store(start);
+    o.counters->stage.fetch_add(1);
+  }
   if (start < c.runs) {
     const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, threads);
@@ -458,6 +463,7 @@ CampaignOutcome run_campaign(const CampaignSpec& c, const CampaignOptions& o) {
                 tbb::filter_mode::parallel, [&](std::uint64_t i) { return campaign_run_rows(c, i); }) &
             tbb::make_filter<std::string, void>(tbb::filter_mode::serial_in_order, [&](const std::string& r) {
               output.append(r);
+              if (o.counters) o.counters->done.store(output.runs_written());
               progress.draw(output.runs_written(), false);
             }));
     progress.draw(output.runs_written(), true);

@@ -76,6 +76,15 @@ const std::vector<std::string>& campaign_metric_names(const CampaignSpec& c);
 /// empty field for a controller that does not declare one.
 std::vector<const RunQuantitySpec*> campaign_quantities(const CampaignSpec& c);
 
+/// Progress for a caller that polls from another thread (the Python module's progress bar): the
+/// campaign's runs on disk and its total, updated as rows reach the file; `stage` counts the
+/// campaigns started (a reproduction runs several).
+struct ProgressCounters {
+  std::atomic<std::uint64_t> done{0};
+  std::atomic<std::uint64_t> total{0};
+  std::atomic<std::uint64_t> stage{0};
+};
+
 struct CampaignOptions {
   std::string output_dir;
   unsigned threads = 0;      ///< 0: all hardware threads
@@ -84,6 +93,7 @@ struct CampaignOptions {
   std::size_t batch = 64;    ///< rows buffered between flushes
   const std::atomic<bool>* stop = nullptr;  ///< set asynchronously to interrupt
   std::uint64_t stop_after = 0;             ///< testing: interrupt after this many runs (0: never)
+  ProgressCounters* counters = nullptr;     ///< updated as runs are written (optional)
 };
 
 struct CampaignOutcome {

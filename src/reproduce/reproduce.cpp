@@ -232,6 +232,7 @@ ReproduceResult reproduce_table_3_1(const ReproduceOptions& o) {
     CampaignOptions co;
     co.output_dir = (fs::path(o.output_dir) / reading).string();
     co.threads = o.threads;
+    co.counters = o.counters;
     const CampaignOutcome out = run_campaign(s2, co);
     (void)out;
     res.files.push_back(co.output_dir + "/runs.csv");
@@ -297,6 +298,7 @@ ReproduceResult reproduce_chapter4(const ReproduceOptions& o) {
     CampaignOptions co;
     co.output_dir = (fs::path(o.output_dir) / name).string();
     co.threads = o.threads;
+    co.counters = o.counters;
     run_campaign(spec, co);
     res.files.push_back(co.output_dir + "/summary.json");
     const nlohmann::json j = read_json(co.output_dir + "/summary.json");
@@ -342,6 +344,7 @@ ReproduceResult reproduce_chapter5(const ReproduceOptions& o) {
     CampaignOptions co;
     co.output_dir = (fs::path(o.output_dir) / reading).string();
     co.threads = o.threads;
+    co.counters = o.counters;
     run_campaign(spec, co);
     res.files.push_back(co.output_dir + "/runs.csv");
     res.files.push_back(co.output_dir + "/summary.json");
@@ -400,6 +403,7 @@ ReproduceResult reproduce_chapter5(const ReproduceOptions& o) {
     CampaignOptions co;
     co.output_dir = (fs::path(o.output_dir) / "hard_starts").string();
     co.threads = o.threads;
+    co.counters = o.counters;
     run_campaign(spec, co);
     res.files.push_back(co.output_dir + "/runs.csv");
     res.files.push_back(co.output_dir + "/summary.json");
@@ -530,6 +534,7 @@ ReproduceResult reproduce_chapter6(const ReproduceOptions& o) {
     CampaignOptions co;
     co.output_dir = (fs::path(o.output_dir) / "compare").string();
     co.threads = o.threads;
+    co.counters = o.counters;
     run_campaign(spec, co);
     res.files.push_back(co.output_dir + "/runs.csv");
     res.files.push_back(co.output_dir + "/summary.json");
@@ -568,6 +573,7 @@ ReproduceResult reproduce_chapter6(const ReproduceOptions& o) {
     CampaignOptions co;
     co.output_dir = (fs::path(o.output_dir) / "hard_starts").string();
     co.threads = o.threads;
+    co.counters = o.counters;
     run_campaign(spec, co);
     res.files.push_back(co.output_dir + "/runs.csv");
     res.files.push_back(co.output_dir + "/summary.json");

@@ -9,6 +9,8 @@
 
 namespace vtolkit::app {
 
+struct ProgressCounters;  // campaign/campaign.hpp
+
 struct ReproductionInfo {
   std::string name;      ///< e.g. "fig3.6", "table-3.1"
   std::string thesis;    ///< the thesis figure/table and its caption, abridged
@@ -24,6 +26,7 @@ struct ReproduceOptions {
   unsigned threads = 0;     ///< campaigns
   std::string python;       ///< interpreter for plots; default default_python() (data_dir.hpp)
   std::uint64_t runs = 0;   ///< campaigns that support it (chapter6): only the first `runs` runs (0: all)
+  ProgressCounters* counters = nullptr;  ///< each campaign's progress (optional; campaign.hpp)
 };
 
 struct ReproduceResult {
