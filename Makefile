@@ -2,7 +2,7 @@
 PY := /usr/bin/python3
 JOBS ?= 2
 
-.PHONY: all deps build demo test test-sanitize fuzz bench format clean firmware firmware-report
+.PHONY: all deps build demo docs test test-sanitize fuzz bench format clean firmware firmware-report
 
 all: build
 
@@ -15,6 +15,11 @@ build: deps
 
 demo: build
 	./scripts/demo.sh
+
+# The docs site (Sphinx + breathe + MyST; docs/conf.py): build/docs/html/index.html. Needs no build:
+# the Python API is documented from python/ (its pure-Python parts import without the extension).
+docs: deps
+	$(PY) scripts/build_docs.py --out build/docs
 
 test: build
 	ctest --preset release

@@ -57,3 +57,22 @@ if(NOT VTOLKIT_SANITIZE)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(fuzz_short PROPERTIES TIMEOUT 900)
 endif()
+
+# The docs site (scripts/build_docs.py, `make docs`): Doxygen XML of include/vtolkit/ (no graphs),
+# Sphinx + breathe + MyST + autodoc, warnings are errors (about 50 s of CPU). The notebooks
+# (notebooks/*.ipynb, committed without outputs) are executed by nbconvert into the build tree, so
+# they run against this build. Not in the sanitizer configuration (no C++ of its own to check;
+# the module is not built there).
+if(NOT VTOLKIT_SANITIZE)
+  add_test(NAME docs_site
+    COMMAND ${VTOLKIT_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/build_docs.py --out ${CMAKE_BINARY_DIR}/docs
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs_site PROPERTIES TIMEOUT 600)
+  if(VTOLKIT_BUILD_PYTHON)
+    add_test(NAME notebooks
+      COMMAND ${VTOLKIT_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/run_notebooks.py --out ${CMAKE_BINARY_DIR}/notebooks
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(notebooks PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;VTOLKIT_BIN=$<TARGET_FILE:vtolkit>;MPLBACKEND=Agg")
+  endif()
+endif()

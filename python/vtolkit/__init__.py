@@ -1,6 +1,6 @@
 """vtolkit: Lyapunov-based cascade control of the PVTOL aircraft (Wood, 2007), from Python.
 
-The same scenario description, registry and runner as the ``vtolkit`` CLI:
+The same scenario description, registry and runner as the ``vtolkit`` CLI::
 
     import vtolkit
     r = vtolkit.simulate("scenarios/thesis/fig3_6.yaml", **{"controller.thrust_law": "conventional"})

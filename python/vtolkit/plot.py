@@ -1,15 +1,17 @@
 """Figures in the layouts of the thesis (matplotlib, Agg canvas; no display needed).
 
-    time_histories(runs)           Figs 3.4-3.6: |mu|, lambda_x, lambda_y, u1, u2, zeta1, |psi|
-                                   against time and the (lambda_x, lambda_y) path, with the
-                                   desired translational dynamics mu' = f(mu) (3.17)
-    path(runs, vehicle_every=0.5)  Figs 4.2 and 4.5: the path with the vehicle drawn at fixed
-                                   time increments (body and thrust arrow)
-    virtual_control_plane(runs)    Fig. 4.4: a_d trajectories, the singular point (0, -g), the
-                                   circle |a_d - g| = c0 g and the saturated bound |a_dy| = b0
-    monte_carlo(table)             paired distributions of each cost per controller (histogram,
-                                   ECDF, paired differences) with the win rate against a baseline
-    save(fig, path)                write atomically (temporary file + os.replace)
+- ``time_histories(runs)``: Figs 3.4-3.6: ``|mu|``, lambda_x, lambda_y, u1, u2, zeta1, ``|psi|``
+  against time and the (lambda_x, lambda_y) path, with the desired translational dynamics
+  mu' = f(mu) (3.17)
+- ``path(runs, vehicle_every=0.5)``: Figs 4.2 and 4.5: the path with the vehicle drawn at fixed
+  time increments (body and thrust arrow)
+- ``virtual_control_plane(runs)``: Fig. 4.4: a_d trajectories, the singular point (0, -g), the
+  circle ``|a_d - g| = c0 g`` and the saturated bound ``|a_dy| = b0``
+- ``monte_carlo(table)``: paired distributions of each cost per controller (histogram, ECDF,
+  paired differences) with the win rate against a baseline
+- ``cascade6_histories(runs)``, ``path3d(runs)``: the 6DOF cascade of Chapter 5
+- ``states(runs, columns)``: any columns against time
+- ``save(fig, path)``: write atomically (temporary file + os.replace)
 
 `runs` is one run, a list of runs, or a dict label -> run. A run is a vtolkit.Result, the path of a
 run CSV (the files ``vtolkit run -o`` writes; or a Run from read_csv()), or any mapping of column
@@ -174,9 +176,11 @@ STATE = ("lambda_x", "sigma_x", "lambda_y", "sigma_y")
 def linear_response(p0, v0, c1, c2, t):
     """Solution of p'' = -c1 p - c2 p' with p(0) = p0, p'(0) = v0 at times t >= 0.
 
-    exp(A t) for A = [[0, 1], [-c1, -c2]] by the 2x2 formula
+    exp(A t) for A = [[0, 1], [-c1, -c2]] by the 2x2 formula::
+
         exp(A t) = e^{tau t} (C(t) I + S(t) (A - tau I)),  tau = -c2/2,  q^2 = tau^2 - c1,
         C = cosh(q t),  S = sinh(q t)/q  (S -> t as q -> 0),
+
     in complex arithmetic so that real, repeated and complex roots are one case.
     """
     t = np.asarray(t, dtype=float)
@@ -252,7 +256,7 @@ REFERENCE_STYLE = dict(color="0.35", linestyle=":", linewidth=1.6,
 
 
 def check_time_history_columns(run):
-    """Raise InputError unless `run` has what time_histories() draws (|mu| may be computed from
+    """Raise InputError unless `run` has what time_histories() draws (``|mu|`` may be computed from
     the control-point state when there is no mu_norm column)."""
     for name, why in TIME_HISTORY_COLUMNS.items():
         _need(run, [name], why)
@@ -265,8 +269,8 @@ def check_time_history_columns(run):
 
 
 def time_histories(results, *, reference=True, gains=None, tmax=None, title=None, fig=None):
-    """The panel layout of the thesis's Figs 3.4-3.6: (a) |mu|, (b) lambda_x, (c) lambda_y,
-    (d) u1, (e) u2, (f) zeta1, (g) |psi| against time and (h) the path (lambda_x, lambda_y); eight
+    """The panel layout of the thesis's Figs 3.4-3.6: (a) ``|mu|``, (b) lambda_x, (c) lambda_y,
+    (d) u1, (e) u2, (f) zeta1, (g) ``|psi|`` against time and (h) the path (lambda_x, lambda_y); eight
     axes. Panels (a)-(c) and (h) show the desired translational dynamics mu' = f(mu) from the
     first run's initial state (``reference=False`` omits it; ``gains`` = c11, c12, c21, c22
     overrides the first run's). ``tmax`` ends the time axis. Warns when the runs start from
@@ -428,8 +432,8 @@ def virtual_control_plane(results, *, c0=None, b0=None, gravity=None, tmax=None,
     """The trajectories of the virtual control a_d = (ad_x, ad_y) actually used by each run
     (solid) and, for saturated/dynamic virtual controls, the plain a_d = -C1 lambda - C2 sigma of
     (4.2) it cures (columns ad_plain_x, ad_plain_y; dashed), with the singular point
-    g = (0, -g) where k1 = 0 (x), the circle |a_d - g| = c0 g bounding the active region of the
-    added dynamics (4.23) and the bound |a_dy| = b0 of the saturated virtual control (4.14), as in
+    g = (0, -g) where k1 = 0 (x), the circle ``|a_d - g|`` = c0 g bounding the active region of the
+    added dynamics (4.23) and the bound ``|a_dy|`` = b0 of the saturated virtual control (4.14), as in
     the thesis's Fig. 4.4. One axes. c0 and b0 default to those of the dynamic and saturated runs
     (the circle/bound is drawn only when there is one or they are given); g to the first run's."""
     runs = _runs(results)
@@ -899,7 +903,7 @@ CASCADE6_COLUMNS = ("t", "lambda_x", "lambda_y", "lambda_z", "ref_x", "ref_y", "
 
 def cascade6_histories(results, *, tmax=None, title=None, fig=None):
     """Time histories of 6DOF cascade runs (Chapter 5), one colour per run: the control point
-    against its reference, |mu| (log scale), the angle between r3 and r3d and the tilt, the primary
+    against its reference, ``|mu|`` (log scale), the angle between r3 and r3d and the tilt, the primary
     thrust Tz beside the desired thrust k1 = m|F|, the lateral thrusts, and the attitude Lyapunov
     value V (non-increasing for the sphere error: docs/chapter5.md)."""
     runs = _runs(results)
@@ -1013,5 +1017,4 @@ def states(results, columns=None, *, tmax=None, ncols=4, title=None, fig=None):
 # The figures of runs, by name (Result.plot(kind)).
 RUN_FIGURES = ("time_histories", "path", "virtual_control_plane", "cascade6_histories", "path3d", "states")
 
-__all__ += ["cascade6_histories", "path3d", "states", "RUN_FIGURES", "CASCADE6_COLUMNS",
-            "TIME_HISTORY_COLUMNS"]
+__all__ += ["cascade6_histories", "path3d", "states"]
