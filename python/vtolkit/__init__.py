@@ -79,7 +79,9 @@ def reproduce(name, output_dir="", *, plot=True, threads=0, progress=None):
     and ``report`` (the printed comparison). Names: see :func:`reproductions`.
 
     `progress`: a bar per campaign the reproduction runs, as for :func:`campaign` (``None``:
-    only when stderr is a terminal; ``True``: always, e.g. in Jupyter; ``False``: never)."""
+    only when stderr is a terminal; ``True``: always, e.g. in Jupyter; ``False``: never).
+    The C++ runs in a worker thread without the GIL; a Ctrl-C is raised when the reproduction
+    has finished (its campaigns are not interrupted half-way)."""
     from . import _progress
     core = _require_core()
     flag = core.StopFlag()
