@@ -15,6 +15,11 @@ packages=(
   clang libfuzzer-14-dev  # fuzz/ (libFuzzer of Debian's clang 14)
   # `vtolkit report` (docs/report.md): the headless browser that tests the page (tests/report)
   chromium chromium-driver python3-selenium
+  # docs site (make docs: Doxygen XML -> breathe, MyST pages, Python autodoc) and the executed notebooks
+  doxygen python3-sphinx python3-breathe python3-myst-parser
+  jupyter-nbconvert python3-nbconvert python3-nbformat python3-ipykernel
+  python3-pandas python3-tqdm  # optional Python conveniences (Result.to_pandas, progress bars)
+  python3-pip python3-setuptools python3-wheel  # pip install --no-build-isolation . (pyproject.toml)
 )
 # npm, for the page's pinned JavaScript (web/package-lock.json): Debian's, unless an npm is there
 # already (a Node.js installed from elsewhere brings its own, and conflicts with Debian's npm)

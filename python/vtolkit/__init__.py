@@ -1,6 +1,6 @@
 """vtolkit: Lyapunov-based cascade control of the PVTOL aircraft (Wood, 2007), from Python.
 
-The same scenario description, registry and runner as the ``vtolkit`` CLI:
+The same scenario description, registry and runner as the ``vtolkit`` CLI::
 
     import vtolkit
     r = vtolkit.simulate("scenarios/thesis/fig3_6.yaml", **{"controller.thrust_law": "conventional"})
@@ -72,12 +72,21 @@ def simulate(scenario, /, **overrides):
     return Result(run)
 
 
-def reproduce(name, output_dir="", *, plot=True, threads=0):
+def reproduce(name, output_dir="", *, plot=True, threads=0, progress=None):
     """Reproduce a thesis figure or table as ``vtolkit reproduce NAME [--plot]`` does: runs its
     scenario or campaign variants, writes CSVs/JSON (and PNGs with ``plot=True``) under
     `output_dir` (default out/reproduce/NAME) and returns a dict with ``output_dir``, ``files``
-    and ``report`` (the printed comparison). Names: see :func:`reproductions`."""
-    return _require_core().reproduce(name, str(output_dir), plot, threads)
+    and ``report`` (the printed comparison). Names: see :func:`reproductions`.
+
+    `progress`: a bar per campaign the reproduction runs, as for :func:`campaign` (``None``:
+    only when stderr is a terminal; ``True``: always, e.g. in Jupyter; ``False``: never).
+    The C++ runs in a worker thread without the GIL; a Ctrl-C is raised when the reproduction
+    has finished (its campaigns are not interrupted half-way)."""
+    from . import _progress
+    core = _require_core()
+    flag = core.StopFlag()
+    return _progress.run_polled(lambda: core.reproduce(name, str(output_dir), plot, threads, flag),
+                                flag, _progress.wanted(progress), name)
 
 
 def reproductions():
