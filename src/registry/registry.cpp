@@ -16,13 +16,14 @@ ControllerEntry hover_pd_entry();                // hover_pd_registration.cpp: a
 ControllerEntry aero_cascade_entry();            // aero_cascade_registration.cpp: Chapter 6
 ControllerEntry geometric_se3_entry();           // geometric_se3_registration.cpp: Lee et al. 2010 (baseline)
 ControllerEntry lqr_hover_entry();               // lqr_hover_registration.cpp: LQR about hover (baseline)
+ControllerEntry full_backstepping_entry();       // full_backstepping_registration.cpp: Chapter 7
 ControllerEntry approximate_linearisation_entry();  // approximate_linearisation_registration.cpp: HSM 1992 (baseline)
 
 const std::vector<ControllerEntry>& controller_registry() {
   static const std::vector<ControllerEntry> entries = {cascade_entry(), feedback_linearisation_entry(),
                                                        hover_pd_entry(), aero_cascade_entry(),
                                                        geometric_se3_entry(), lqr_hover_entry(),
-                                                       approximate_linearisation_entry()};
+                                                       approximate_linearisation_entry(), full_backstepping_entry()};
   return entries;
 }
 
