@@ -4,7 +4,7 @@
 //   * DragHessianChain: the same A', A'' from the full Jacobian and the 6x6 Hessians of
 //                       normal_drag_jet by the chain rule (the alternative the explicit form avoids);
 //   * Controller:       one whole evaluation of FullBackstepping6Controller (drag staged, the two
-//                       Jacobian directions, the 3x3 SVD) and, for scale, with the drag model off.
+//                       Jacobian directions, the 3x3 cofactor inverse) and, for scale, with the drag model off.
 // First-order cylinder model, Re from the speed; 256 random motions / states (|v| <= 15 m/s), cycled.
 //
 //   ./build/release/bench/vtolkit_bench --benchmark_filter='FullBackstepping' --benchmark_min_time=0.3

@@ -103,9 +103,9 @@ ControllerEntry full_backstepping_entry() {
               positive("gains.k4", "2.5", "1/s", "step-4 gain k4 of (7.14)"),
               positive("gravity", "model.gravity", "m/s^2", "g assumed by the controller"),
               nonnegative("yaw_damping", "0.02", "N m s", "k of tau_z = -k wz (2.45)"),
-              num("max_condition", "1000", "-",
-                  "the decoupling matrix's condition number (columns 2, 3 over m g) above which the law is "
-                  "singular", 1.0, false, 1e12),
+              num("max_condition", "3000", "-",
+                  "the decoupling matrix's Frobenius condition number (columns 2, 3 over m g; 3 at hover "
+                  "without drag) above which the law is singular", 3.0, false, 1e12),
               nonnegative("min_thrust", "0.001", "N", "the extension's thrust T below which the law is singular"),
               choice("aero_model", "plant", {"plant", "none"},
                      "the drag model of the law: the plant's model.aero | none (drag-free backstepping)"),

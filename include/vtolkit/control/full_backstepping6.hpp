@@ -20,12 +20,12 @@
 // exactly, along the model (7.11) while M is invertible. The inputs then follow from
 // M [T'', uy, ux]^T = m nu - b, and Tz = T + m c (wx^2 + wy^2) (2.47), Ty, Tx from (2.43).
 //
-// `singular` (never a NaN): the condition number of M (columns 2, 3 scaled by 1/(m g), so 1 at hover
-// without drag) above max_condition, or T below min_thrust, or a non-finite evaluation.
+// `singular` (never a NaN): the Frobenius condition number of M (columns 2, 3 scaled by 1/(m g), so 3
+// at hover without drag) above max_condition, or T below min_thrust, or a non-finite evaluation.
 // Allocation-free (fixed-size Eigen), no exceptions; templated on the scalar.
 #pragma once
 
-#include <Eigen/SVD>
+#include <Eigen/LU>
 #include <array>
 #include <cmath>
 
@@ -73,7 +73,7 @@ struct FullBacksteppingDiagnostics {
   S thrust{0}, thrust_rate{0};      ///< T, T' (the extension's states)
   S thrust_accel{0};                ///< the input T''
   Vec3<S> angular_accel = Vec3<S>::Zero();  ///< (wx', wy', 0) commanded
-  S condition{1};                   ///< cond(M), scaled (1 at hover without drag)
+  S condition{3};                   ///< cond_F(M), scaled (3 at hover without drag)
   Vec3<S> drag = Vec3<S>::Zero();   ///< the model's A(sigma - w_air, r3) [N]
   ReferenceJet<S> reference{};
 };
@@ -107,7 +107,7 @@ struct FullBackstepping6Controller {
   ReferenceTrajectory<S> reference;
   AeroInversionModel<S, Coefficient> aero{};     ///< the drag model (enabled, drag, coefficient)
   Vec3<S> wind = Vec3<S>::Zero();                ///< w_air assumed [m/s]
-  S max_condition = S(1e3);                      ///< cond(M) above this: singular
+  S max_condition = S(3e3);                      ///< cond_F(M) above this: singular
   S min_thrust = S(1e-3);                        ///< T below this [N]: singular
 
   S offset() const noexcept { return control_point_offset(vehicle); }
@@ -199,15 +199,17 @@ struct FullBackstepping6Controller {
     for (int j = 0; j < 3; ++j) e4 -= e[j + 1] * cz[3][j];
     const Vec3<S> nu = ref.s + e4;
 
-    // the decoupling (7.13): M [T'', uy, ux] = m nu - b; conditioning on the scaled matrix
+    // the decoupling (7.13): M [T'', uy, ux] = m nu - b, on the scaled matrix Ms = M diag(1, 1/(m g),
+    // 1/(m g)); its Frobenius condition number |Ms|_F |Ms^-1|_F (3 for an orthogonal matrix, within a
+    // factor 3 of the 2-norm one) from the cofactor inverse
     Mat3<S> Ms = M;
     Ms.col(1) /= m * g;
     Ms.col(2) /= m * g;
-    const Eigen::JacobiSVD<Mat3<S>, Eigen::NoQRPreconditioner> svd(Ms, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const Vec3<S> sv = svd.singularValues();
-    const S cond = sv[2] > S(0) ? sv[0] / sv[2] : S(INFINITY);
+    const S det = Ms.determinant();
+    const Mat3<S> Ms_inv = Ms.inverse();
+    const S cond = det != S(0) ? sqrt(Ms.squaredNorm() * Ms_inv.squaredNorm()) : S(INFINITY);
     dg.condition = cond;
-    Vec3<S> x = svd.solve(Vec3<S>(nu * m - b));
+    Vec3<S> x = Ms_inv * Vec3<S>(nu * m - b);
     x[1] /= m * g;
     x[2] /= m * g;
     const bool ok = isfinite(cond) && cond <= max_condition && T >= min_thrust && x.allFinite();
