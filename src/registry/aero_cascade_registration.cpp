@@ -15,6 +15,7 @@
 #include "aero/aero_config.hpp"
 #include "aero/aero_model_file.hpp"
 #include "registry/cascade_parts.hpp"
+#include "registry/controller_aero.hpp"
 #include "registry/registry.hpp"
 #include "registry/run_loop.hpp"
 #include "vtolkit/control/aero_cascade6_controller.hpp"
@@ -58,18 +59,7 @@ auto make_aero_cascade(const Scenario& s) {
   k.attitude.d2 = T(cc.number("gains.d2"));
   k.yaw_damping = T(cc.number("yaw_damping"));
   k.reference = make_reference<T>(cc);
-  // the drag model: the plant's model.aero (configured by the same code as the plant)
-  AppAeroVtol6 plant;
-  configure_aero(plant, s.model.aero.get());
-  k.aero.enabled = plant.aero_enabled && cc.text("aero_model") == "plant";
-  k.aero.mass = T(rb.mass);
-  const aero::NormalDragParams<double>& d = plant.drag;
-  k.aero.drag = {T(d.density), T(d.viscosity), T(d.reference_area), T(d.reference_length), T(d.smoothing_speed),
-                 d.reynolds};
-  // validated by finalize
-  k.aero.coefficient =
-      Coefficient{controller_aero_coefficient(plant.coefficient, cc.text("aero_model_file"), cc.number("aero_model_scale"))};
-  k.wind = plant.wind.template cast<T>();
+  set_controller_aero<T>(s, k.aero, k.wind);  // the plant's model.aero, aero_model*
   k.method = cc.text("inversion") == "approximate" ? AeroInversionMethod::approximate : AeroInversionMethod::numerical;
   k.passes = int(cc.number("passes"));
   k.newton.max_iterations = int(cc.number("max_iterations"));
@@ -195,22 +185,7 @@ ControllerEntry aero_cascade_entry() {
                                                      const FailAt& fail) {
     cascade_finalize(sc, given, fail);  // b0 < g, the 3D deflection, the reference keys
     if (sc.model.type == "pvtol") aero_cascade_pvtol_finalize(sc, given, fail);
-    if (!sc.model.aero && std::find(given.begin(), given.end(), "aero_model_scale") != given.end())
-      fail("aero_model_scale", "needs a model.aero (it scales the controller's copy of the plant's CN)");
-    const std::string file = sc.controller.text("aero_model_file");
-    if (file.empty()) return;
-    if (!sc.model.aero) fail("aero_model_file", "needs a model.aero (the file replaces the plant's coefficient model)");
-    namespace fs = std::filesystem;
-    fs::path p(file);
-    std::error_code ec;
-    if (p.is_relative() && fs::is_regular_file(sc.source, ec)) p = fs::path(sc.source).parent_path() / p;
-    if (!fs::is_regular_file(p, ec)) fail("aero_model_file", "cannot open the aero model file " + p.string());
-    try {
-      (void)load_rbf_model_file(p.string());
-    } catch (const std::exception& err) {
-      fail("aero_model_file", err.what());
-    }
-    sc.controller.values["aero_model_file"].text = p.string();  // resolved once: campaigns copy the scenario
+    check_controller_aero_keys(sc, given, fail);
   };
   e.diagnostic_columns = [](const Scenario& s) { return s.model.type == "pvtol" ? aero_cascade_pvtol_columns(s) : columns(s); };
   using Reduce = RunQuantitySpec::Reduce;

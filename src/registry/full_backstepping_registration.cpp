@@ -2,13 +2,11 @@
 // include/vtolkit/control/full_backstepping6.hpp, docs/chapter7.md) on the symmetric vehicle. The
 // drag model is the plant's model.aero (as aero-cascade's: aero_model plant | none, aero_model_scale,
 // aero_model_file), the reference keys those of the Chapter 6 cascade (cascade_parts).
-#include <algorithm>
-#include <filesystem>
-#include <stdexcept>
+#include <string>
+#include <vector>
 
-#include "aero/aero_config.hpp"
-#include "aero/aero_model_file.hpp"
 #include "registry/cascade_parts.hpp"
+#include "registry/controller_aero.hpp"
 #include "registry/registry.hpp"
 #include "registry/run_loop.hpp"
 #include "vtolkit/control/full_backstepping6.hpp"
@@ -20,10 +18,9 @@ using namespace param;
 
 template <class T>
 auto make(const Scenario& s) {
-  using Coefficient = AeroCoefficientOf<T>;
   const ControllerConfig& cc = s.controller;
   const RigidBodyModelConfig& rb = *s.model.rigid_body;
-  FullBackstepping6Controller<T, Coefficient> k;
+  FullBackstepping6Controller<T, AeroCoefficientOf<T>> k;
   k.vehicle.mass = T(rb.mass);
   k.vehicle.gravity = T(cc.number("gravity"));
   k.vehicle.Ixx = T(rb.Ixx);
@@ -34,18 +31,7 @@ auto make(const Scenario& s) {
   k.max_condition = T(cc.number("max_condition"));
   k.min_thrust = T(cc.number("min_thrust"));
   k.reference = cascade_parts::make_reference<T>(cc);
-  AppAeroVtol6 plant;  // the drag model: the plant's model.aero, configured by the plant's code
-  configure_aero(plant, s.model.aero.get());
-  k.aero.enabled = plant.aero_enabled && cc.text("aero_model") == "plant";
-  k.aero.mass = T(rb.mass);
-  const aero::NormalDragParams<double>& d = plant.drag;
-  k.aero.drag = {T(d.density), T(d.viscosity), T(d.reference_area), T(d.reference_length), T(d.smoothing_speed),
-                 d.reynolds};
-  const ControllerAeroCoefficient coefficient =
-      controller_aero_coefficient(plant.coefficient, cc.text("aero_model_file"), cc.number("aero_model_scale"));
-  if constexpr (std::is_same_v<T, float>) k.aero.coefficient = FloatAeroCoefficient{coefficient};
-  else k.aero.coefficient = coefficient;
-  k.wind = plant.wind.template cast<T>();
+  set_controller_aero<T>(s, k.aero, k.wind);  // the plant's model.aero, aero_model*
   return k;
 }
 
@@ -65,22 +51,7 @@ std::vector<double> diagnostics(const Out& o) {
 
 void finalize(Scenario& sc, const std::vector<std::string>& given, const FailAt& fail) {
   cascade_parts::check_reference_keys(sc.controller, given, fail);
-  if (!sc.model.aero && std::find(given.begin(), given.end(), "aero_model_scale") != given.end())
-    fail("aero_model_scale", "needs a model.aero (it scales the controller's copy of the plant's CN)");
-  const std::string file = sc.controller.text("aero_model_file");
-  if (file.empty()) return;
-  if (!sc.model.aero) fail("aero_model_file", "needs a model.aero (the file replaces the plant's coefficient model)");
-  namespace fs = std::filesystem;
-  fs::path p(file);
-  std::error_code ec;
-  if (p.is_relative() && fs::is_regular_file(sc.source, ec)) p = fs::path(sc.source).parent_path() / p;
-  if (!fs::is_regular_file(p, ec)) fail("aero_model_file", "cannot open the aero model file " + p.string());
-  try {
-    (void)load_rbf_model_file(p.string());
-  } catch (const std::exception& err) {
-    fail("aero_model_file", err.what());
-  }
-  sc.controller.values["aero_model_file"].text = p.string();  // resolved once: campaigns copy the scenario
+  check_controller_aero_keys(sc, given, fail);
 }
 
 }  // namespace
