@@ -268,12 +268,13 @@ RigidBodyState<double> start_near(const Full& k, const Vec3<double>& offset, con
   return s;
 }
 
-/// max over interior samples of |central-difference V' - (-sum k |z|^2)| / (|V'| + 1e-3 max V)
-double worst_lyapunov_identity(const Logged& L) {
+/// max over interior samples of |central-difference V' - (-sum k |z|^2)| / (|V'| + 1e-3 max V), the
+/// difference over +-`stride` samples
+double worst_lyapunov_identity(const Logged& L, std::size_t stride = 1) {
   double vmax = 0, worst = 0;
   for (double v : L.V) vmax = std::max(vmax, v);
-  for (std::size_t i = 1; i + 1 < L.V.size(); ++i) {
-    const double fd = (L.V[i + 1] - L.V[i - 1]) / (L.t[i + 1] - L.t[i - 1]);
+  for (std::size_t i = stride; i + stride < L.V.size(); ++i) {
+    const double fd = (L.V[i + stride] - L.V[i - stride]) / (L.t[i + stride] - L.t[i - stride]);
     worst = std::max(worst, std::abs(fd - L.Vdot_law[i]) / (std::abs(L.Vdot_law[i]) + 1e-3 * vmax));
   }
   return worst;
@@ -286,11 +287,13 @@ TEST(FullBackstepping, LyapunovRateIsMinusSumKzSquaredAlongTheExactModel) {
   const Logged L = fly(k, start_near(k, Vec3<double>(1, -0.5, 0.5), Vec3<double>(0.5, 1, 0)), 6.0, 0.002);
   ASSERT_EQ(L.status, RunStatus::ok);
   ASSERT_TRUE(L.finite);
-  const double worst = worst_lyapunov_identity(L);
+  const double worst = worst_lyapunov_identity(L), worst_2h = worst_lyapunov_identity(L, 2);
   std::printf("[full, exact model] helix in wind: V %.3g -> %.3g, worst relative |V'_fd - (-sum k|z|^2)| %.2e, "
               "model lambda'' vs plant %.2e m/s^2, cond(M) <= %.2f, T >= %.2f N\n",
               L.V.front(), L.V.back(), worst, L.max_model_mismatch, L.max_condition, L.min_thrust);
+  std::printf("  with the difference over 4 ms instead of 2 ms: %.2e (the central difference's h^2 truncation)\n", worst_2h);
   EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(worst_2h, 3.0 * worst);  // the residual is the difference quotient's, not the law's
   EXPECT_LT(L.max_model_mismatch, 1e-9);
   // V' < 0: V non-increasing sample to sample
   for (std::size_t i = 1; i < L.V.size(); ++i) EXPECT_LE(L.V[i], L.V[i - 1] * (1 + 1e-9)) << L.t[i];
