@@ -13,7 +13,7 @@ namespace vtolkit::app {
 namespace {
 
 ParamSpec spec(std::string key, ParamKind kind, std::string def, std::string units, std::string meaning,
-               double min = -1e300, bool min_exclusive = false) {
+               double min = -1e300, bool min_exclusive = false, double max = 1e300) {
   ParamSpec p;
   p.key = std::move(key);
   p.kind = kind;
@@ -22,6 +22,7 @@ ParamSpec spec(std::string key, ParamKind kind, std::string def, std::string uni
   p.meaning = std::move(meaning);
   p.min = min;
   p.min_exclusive = min_exclusive;
+  p.max = max;
   return p;
 }
 
@@ -62,6 +63,14 @@ std::vector<ParamSpec> aero_param_specs() {
       spec("aero.wind.x", ParamKind::number, "0", "m/s", "constant wind, inertial x (0: still air)"),
       spec("aero.wind.y", ParamKind::number, "0", "m/s", "constant wind, inertial y"),
       spec("aero.wind.z", ParamKind::number, "0", "m/s", "constant wind, inertial z"),
+      // the plant's high-frequency CN error (7f.1), docs/chapter7_filter.md section 1
+      spec("aero.cn_error.epsilon", ParamKind::number, "0", "-",
+           "plant only: CN_true = CN (1 + epsilon sin(k Re/re_ref) sin(k_alpha alpha)), 0 <= epsilon < 1 "
+           "(0: no error; controllers keep the unperturbed CN)", 0.0, false, 0.999),
+      spec("aero.cn_error.k", ParamKind::number, "10", "rad", "CN error: wavenumber in Re/re_ref", 0.0),
+      spec("aero.cn_error.k_alpha", ParamKind::number, "4", "1/rad", "CN error: wavenumber in the angle of attack alpha",
+           0.0),
+      spec("aero.cn_error.re_ref", ParamKind::number, "1e5", "-", "CN error: reference Reynolds number", 0.0, true),
   };
 }
 
@@ -100,6 +109,10 @@ AeroModelConfig parse_aero_config(const std::map<std::string, YAML::Node>& v, co
   c.drag.reynolds = text("aero.reynolds", "speed") == "normal" ? aero::ReynoldsVelocity::normal
                                                                 : aero::ReynoldsVelocity::speed;
   c.wind = {num("aero.wind.x", 0), num("aero.wind.y", 0), num("aero.wind.z", 0)};
+  c.cn_error.epsilon = num("aero.cn_error.epsilon", 0.0);
+  c.cn_error.k = num("aero.cn_error.k", 10.0);
+  c.cn_error.k_alpha = num("aero.cn_error.k_alpha", 4.0);
+  c.cn_error.re_ref = num("aero.cn_error.re_ref", 1e5);
   if (c.type == "rbf") {
     namespace fs = std::filesystem;
     const auto it = v.find("aero.file");
@@ -124,6 +137,7 @@ void configure_aero(AppAeroVtol6& plant, const AeroModelConfig* c) {
   if (!plant.aero_enabled) return;
   plant.drag = c->drag;
   plant.wind = Vec3<double>(c->wind[0], c->wind[1], c->wind[2]);
+  plant.cn_error = c->cn_error;  // the plant's only: controllers copy `coefficient`, never this
   if (c->type == "rbf") {
     plant.coefficient.model = c->network;
   } else {
@@ -140,6 +154,7 @@ void configure_aero(AppAeroPvtol& plant, const AeroModelConfig* c) {
   plant.drag = space.drag;
   plant.coefficient = space.coefficient;
   plant.wind = Vec2<double>(c->wind[0], c->wind[1]);
+  plant.cn_error = c->cn_error;
 }
 
 std::vector<std::string> planar_aero_columns() {
@@ -150,6 +165,10 @@ std::array<double, 6> planar_aero_row(const AppAeroPvtol& plant, const PvtolKine
   const Vec3<double> va = aero::plane_to_space(plant.air_velocity(k.cg));
   const aero::NormalDragJet<double> j = aero::normal_drag_jet(plant.drag, plant.coefficient, va,
                                                               aero::planar_thrust_axis(k.c, k.s), aero::JetOrder::value);
+  if (plant.cn_error.active()) {  // the CN and force the plant feels (7f.1)
+    const Vec3<double> f = aero::plane_to_space(plant.aero_force(k.cg, k.c, k.s));
+    return {va.norm(), j.reynolds, j.sin_alpha, j.cn * plant.cn_error.factor(j.reynolds, j.sin_alpha), f.x(), f.z()};
+  }
   return {va.norm(), j.reynolds, j.sin_alpha, j.cn, j.force.x(), j.force.z()};
 }
 
@@ -161,6 +180,10 @@ std::array<double, 7> aero_row(const AppAeroVtol6& plant, const RigidBodyState<d
   const Vec3<double> va = plant.air_velocity(s);
   const aero::NormalDragJet<double> j =
       aero::normal_drag_jet(plant.drag, plant.coefficient, va, Vec3<double>(r.col(2)), aero::JetOrder::value);
+  if (plant.cn_error.active()) {  // the CN and force the plant feels (7f.1)
+    const Vec3<double> f = plant.aero_force(s, r);
+    return {va.norm(), j.reynolds, j.sin_alpha, j.cn * plant.cn_error.factor(j.reynolds, j.sin_alpha), f.x(), f.y(), f.z()};
+  }
   return {va.norm(), j.reynolds, j.sin_alpha, j.cn, j.force.x(), j.force.y(), j.force.z()};
 }
 

@@ -20,6 +20,7 @@
 #include "registry/parameters.hpp"
 #include "vtolkit/aero/aero_pvtol.hpp"
 #include "vtolkit/aero/aero_vtol6.hpp"
+#include "vtolkit/aero/coefficient_error.hpp"
 #include "vtolkit/aero/first_order_model.hpp"
 #include "vtolkit/aero/normal_drag.hpp"
 
@@ -90,6 +91,7 @@ struct AeroModelConfig {
   std::string file;            ///< rbf: the model file (resolved against the scenario's directory)
   aero::NormalDragParams<double> drag{};
   std::array<double, 3> wind{};  ///< [m/s], inertial frame
+  aero::CoefficientError<double> cn_error{};  ///< the plant's CN error (7f.1), aero.cn_error.*; eps 0: none
   std::shared_ptr<const AppRbfNetwork> network;  ///< rbf: loaded and validated at parse time
   bool enabled() const noexcept { return type != "none"; }
 };

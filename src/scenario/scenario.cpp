@@ -227,6 +227,14 @@ void set_wind(Scenario& s, int i, double v) {
   s.model.aero = std::move(a);
 }
 
+/// One parameter of model.aero's CN error (7f.1), as set_wind.
+void set_cn_error(Scenario& s, double aero::CoefficientError<double>::*field, double v) {
+  if (!s.model.aero) return;
+  auto a = std::make_shared<AeroModelConfig>(*s.model.aero);
+  a->cn_error.*field = v;
+  s.model.aero = std::move(a);
+}
+
 const std::vector<NumericKey>& numeric_keys() {
   using RbState = RigidBodyInitialState;
   struct Rb {
@@ -312,6 +320,13 @@ const std::vector<NumericKey>& numeric_keys() {
       {"model.aero.wind.x", [](Scenario& s, double v) { set_wind(s, 0, v); }},
       {"model.aero.wind.y", [](Scenario& s, double v) { set_wind(s, 1, v); }},
       {"model.aero.wind.z", [](Scenario& s, double v) { set_wind(s, 2, v); }},
+      {"model.aero.cn_error.epsilon",
+       [](Scenario& s, double v) { set_cn_error(s, &aero::CoefficientError<double>::epsilon, v); }},
+      {"model.aero.cn_error.k", [](Scenario& s, double v) { set_cn_error(s, &aero::CoefficientError<double>::k, v); }},
+      {"model.aero.cn_error.k_alpha",
+       [](Scenario& s, double v) { set_cn_error(s, &aero::CoefficientError<double>::k_alpha, v); }},
+      {"model.aero.cn_error.re_ref",
+       [](Scenario& s, double v) { set_cn_error(s, &aero::CoefficientError<double>::re_ref, v); }},
   };
   return keys;
 }

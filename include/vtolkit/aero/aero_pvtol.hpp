@@ -15,6 +15,7 @@
 
 #include <cmath>
 
+#include "vtolkit/aero/coefficient_error.hpp"
 #include "vtolkit/aero/normal_drag.hpp"
 #include "vtolkit/math/vec2.hpp"
 #include "vtolkit/models/pvtol.hpp"
@@ -51,6 +52,7 @@ struct AeroPvtol {
   NormalDragParams<S> drag{};     ///< air and geometry (2.51)-(2.52), (2.57), smoothing
   Coefficient coefficient{};      ///< CN(Re, sin alpha)
   Vec2<S> wind = Vec2<S>::Zero(); ///< w [m/s] in the plane (x horizontal, y up)
+  CoefficientError<S> cn_error{}; ///< the plant's CN error (7f.1); inactive by default
 
   /// Air-relative velocity of the CG, v - w.
   Vec2<S> air_velocity(const State& x) const noexcept { return Vec2<S>(x.vx - wind.x(), x.vy - wind.y()); }
@@ -58,6 +60,9 @@ struct AeroPvtol {
   /// The normal drag A(v - w, r(theta)) [N] in the plane; zero when aero is off. c, sn: cos, sin theta.
   Vec2<S> aero_force(const State& x, S c, S sn) const noexcept {
     if (!aero_enabled) return Vec2<S>::Zero();
+    if (cn_error.active())
+      return space_to_plane(Vec3<S>(normal_drag(drag, PerturbedCoefficient<S, Coefficient>{coefficient, cn_error},
+                                                plane_to_space(air_velocity(x)), planar_thrust_axis(c, sn))));  // (7f.1)
     return space_to_plane(
         Vec3<S>(normal_drag(drag, coefficient, plane_to_space(air_velocity(x)), planar_thrust_axis(c, sn))));  // (2.49)
   }

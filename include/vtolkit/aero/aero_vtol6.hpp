@@ -7,6 +7,7 @@
 // contribution at the control point). The attitude and rate equations are those of Vtol6.
 #pragma once
 
+#include "vtolkit/aero/coefficient_error.hpp"
 #include "vtolkit/aero/normal_drag.hpp"
 #include "vtolkit/math/rotation.hpp"
 #include "vtolkit/math/vec3.hpp"
@@ -28,6 +29,7 @@ struct AeroVtol6 {
   NormalDragParams<S> drag{};        ///< air and geometry (2.51)-(2.52), (2.57), smoothing
   Coefficient coefficient{};         ///< CN(Re, sin alpha)
   Vec3<S> wind = Vec3<S>::Zero();    ///< w [m/s], inertial frame
+  CoefficientError<S> cn_error{};    ///< the plant's CN error (7f.1); inactive by default
 
   /// Air-relative velocity v - w.
   Vec3<S> air_velocity(const State& s) const noexcept { return s.velocity - wind; }
@@ -35,6 +37,9 @@ struct AeroVtol6 {
   /// The normal drag A(v - w, R ez) [N] (inertial frame); zero when aero is off.
   Vec3<S> aero_force(const State& s, const Mat3<S>& r) const noexcept {
     if (!aero_enabled) return Vec3<S>::Zero();
+    if (cn_error.active())
+      return normal_drag(drag, PerturbedCoefficient<S, Coefficient>{coefficient, cn_error}, Vec3<S>(air_velocity(s)),
+                         Vec3<S>(r.col(2)));  // (2.49), (7f.1)
     return normal_drag(drag, coefficient, Vec3<S>(air_velocity(s)), Vec3<S>(r.col(2)));  // (2.49)
   }
 
