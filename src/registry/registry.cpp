@@ -17,12 +17,13 @@ ControllerEntry aero_cascade_entry();            // aero_cascade_registration.cp
 ControllerEntry geometric_se3_entry();           // geometric_se3_registration.cpp: Lee et al. 2010 (baseline)
 ControllerEntry lqr_hover_entry();               // lqr_hover_registration.cpp: LQR about hover (baseline)
 ControllerEntry approximate_linearisation_entry();  // approximate_linearisation_registration.cpp: HSM 1992 (baseline)
+ControllerEntry filter_backstepping_entry();      // filter_backstepping_registration.cpp: Chapter 7
 
 const std::vector<ControllerEntry>& controller_registry() {
   static const std::vector<ControllerEntry> entries = {cascade_entry(), feedback_linearisation_entry(),
                                                        hover_pd_entry(), aero_cascade_entry(),
                                                        geometric_se3_entry(), lqr_hover_entry(),
-                                                       approximate_linearisation_entry()};
+                                                       approximate_linearisation_entry(), filter_backstepping_entry()};
   return entries;
 }
 
