@@ -36,7 +36,7 @@ model:
 controller:
   type: aero-cascade
   reference: {type: constant}
-initial_state: {x: 0.1, y: 0, z: 0}
+initial_state: {x: 0.1, y: 0, z: 0, pitch: 0.3}
 simulation: {duration: 0.3, sample_period: 0.05, rtol: 1.0e-10, atol: 1.0e-10}
 )";
 
@@ -96,7 +96,7 @@ TEST(CnError, ControllerKeepsItsModelAndThePlantColumnShowsTheTrueCn) {
   const Scenario off = load_scenario_text(edit(kScenario, "epsilon: 0.3", "epsilon: 0.0"), "<test>");
   const RunResult a = run_scenario(on, true), b = run_scenario(off, true);
   ASSERT_EQ(a.report.status, RunStatus::ok);
-  // row 0: the same state, so the controller's model drag is the same and the plant's differs
+  // row 0: the same state (pitched, so sin alpha != 0 in the 8 m/s wind), so the controller's model drag is the same and the plant's differs
   EXPECT_EQ(a.series.at(0, a.series.column("model_drag_x")), b.series.at(0, b.series.column("model_drag_x")));
   EXPECT_EQ(b.series.at(0, b.series.column("model_drag_x")), b.series.at(0, b.series.column("drag_x")));
   const double re = a.series.at(0, a.series.column("reynolds")), sa = a.series.at(0, a.series.column("sin_alpha"));
@@ -136,7 +136,7 @@ TEST(CnError, BadValuesAreConfigErrors) {
   expect_error(edit(kScenario, "re_ref: 2.0e4", "re_ref: 0"), "model.aero.cn_error.re_ref", "> 0", 10);
   expect_error(edit(kScenario, "k: 7.0", "k: -7.0"), "model.aero.cn_error.k", ">=", 10);
   expect_error(edit(kScenario, "k_alpha: 3.0", "kalpha: 3.0"), "model.aero.cn_error.kalpha", "unknown key", 10);
-  expect_error(edit(kScenario, "type: first-order", "type: none"), "model.aero.wind.x", "no effect", 9);
+  expect_error(edit(kScenario, "type: first-order", "type: none"), "model.aero.cn_error.epsilon", "no effect", 10);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 //     the solver) and are positive definite;
 //   * proven: along closed-loop runs with the exact model (aero and wind known) the compensated-error
 //     Lyapunov function V (7f.9) is non-increasing, and V' = -|x|^2: its decrease between samples
-//     matches the integral of |x|^2 recomputed here from the compensated errors and z (trapezoid);
+//     matches the integral of |x|^2 recomputed here from the compensated errors and z (Simpson);
 //   * proven: e = e~ + xi1 (the columns are consistent with the memory);
 //   * measured: as omega_n grows the filter error and the tracking cost fall monotonically towards
 //     the Chapter 6 numerical-inverse cascade's;
@@ -82,16 +82,18 @@ TEST(FilterBackstepping, CompensatedLyapunovFunctionDecreasesAsDerivedWithTheExa
                       cz = r.series.column("z_norm"), ct = 0;
     const double V0 = r.series.at(0, cv);
     ASSERT_GT(V0, 0.1);
+    auto x2 = [&](std::size_t j) {  // |x|^2 = |e~|^2 + |e~'|^2 + |z/m|^2 + |z'/m|^2
+      return std::pow(r.series.at(j, ce), 2) + std::pow(r.series.at(j, cz), 2);
+    };
     for (std::size_t i = 1; i < r.series.rows(); ++i) {
       const double v0 = r.series.at(i - 1, cv), v1 = r.series.at(i, cv);
       EXPECT_LE(v1, v0 + 1e-8 * V0) << wn << " row " << i;
-      // V' = -|x|^2 = -(|e~|^2 + |e~'|^2 + |z/m|^2 + |z'/m|^2): trapezoid over the sample interval
-      auto x2 = [&](std::size_t j) {
-        return std::pow(r.series.at(j, ce), 2) + std::pow(r.series.at(j, cz), 2);
-      };
-      const double dt = r.series.at(i, ct) - r.series.at(i - 1, ct);
-      const double predicted = -0.5 * dt * (x2(i - 1) + x2(i));
-      EXPECT_NEAR(v1 - v0, predicted, 2e-3 * std::abs(predicted) + 1e-9 * V0) << wn << " row " << i;
+      if (i % 2 || i < 2) continue;
+      // V' = -|x|^2: Simpson's rule over the two sample intervals ending at row i
+      const double dt = 0.5 * (r.series.at(i, ct) - r.series.at(i - 2, ct));
+      const double predicted = -dt / 3.0 * (x2(i - 2) + 4.0 * x2(i - 1) + x2(i));
+      const double dv = v1 - r.series.at(i - 2, cv);
+      EXPECT_NEAR(dv, predicted, 1e-3 * std::abs(predicted) + 1e-9 * V0) << wn << " row " << i;
     }
     EXPECT_LT(r.series.at(r.series.rows() - 1, cv), 1e-3 * V0);
   }
