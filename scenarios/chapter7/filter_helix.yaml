@@ -5,8 +5,8 @@ description: >
   constant 5 m/s wind along Ex, with the plant's CN perturbed by the high-frequency error
   eps = 0.1, k = 10, k_alpha = 4 (section 1) that the controller does not know. Only the drag model
   itself is evaluated (no derivative of A); the command filter runs at omega_n = 20 rad/s.
-  The control point starts 1 m off the helix; the error converges to a small residual set by the
-  unmodelled part of the drag (section 5).
+  The control point starts 1 m off the helix; the error converges to a small residual (final |mu|
+  0.038 at 20 s, 0.030 without the CN error: the filter lag and the unmodelled drag, sections 4 and 7).
 model:
   type: symmetric-vtol
   mass: 2.0
