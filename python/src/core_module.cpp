@@ -147,6 +147,10 @@ py::dict config_dict(const Scenario& s) {
   simulation["locate_events"] = o.locate_events;
   simulation["divergence_threshold"] = o.divergence_threshold;
   simulation["settle_tolerance"] = s.simulation.settle_tolerance;
+  simulation["recovery_position"] = s.simulation.hover.position;
+  simulation["recovery_speed"] = s.simulation.hover.speed;
+  simulation["recovery_tilt"] = s.simulation.hover.tilt;
+  simulation["recovery_rate"] = s.simulation.hover.rate;
 
   out["source"] = s.source;
   out["name"] = s.name;

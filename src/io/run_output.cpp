@@ -50,6 +50,8 @@ std::string summary_json(const Scenario& s, const RunResult& r) {
       j["metric_units"][spec.name] = spec.unit;
     }
     m["settle_tolerance"] = r.metrics.settle_tolerance;
+    m["recovery_set"] = {{"position", r.metrics.hover.position}, {"speed", r.metrics.hover.speed},
+                         {"tilt", r.metrics.hover.tilt}, {"rate", r.metrics.hover.rate}};
     j["model"] = r.plant->name;
   }
   return j.dump(2) + "\n";

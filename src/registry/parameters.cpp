@@ -191,7 +191,12 @@ std::vector<ComponentSpec> build() {
         }(),
         positive("divergence_threshold", "1.0e8", "-",
                  "|state| beyond this ends the run as diverged"),
-        positive("settle_tolerance", "0.05", "-", "|mu| band for the settling time")};
+        positive("settle_tolerance", "0.05", "-", "|mu| band for the settling time"),
+        // the hover set of recovery_time (docs/metrics.md#recovery)
+        positive("recovery_position", "0.5", "m, m/s", "recovery_time: bound on |CG error|"),
+        positive("recovery_speed", "0.1", "m/s", "recovery_time: bound on the CG speed"),
+        positive("recovery_tilt", "0.1", "rad", "recovery_time: bound on the tilt from upright"),
+        positive("recovery_rate", "0.1", "rad/s", "recovery_time: bound on |body rate|")};
     v.push_back(std::move(s));
   }
   return v;

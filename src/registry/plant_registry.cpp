@@ -27,8 +27,19 @@ MetricSpec settle() {
           [](const RunMetrics& m) { return m.settle_time; }};
 }
 
+// The recovery metrics (docs/metrics.md#recovery), the same on every plant.
+void add_recovery_metrics(std::vector<MetricSpec>& v) {
+  v.push_back({"recovery_time", "s",
+               "first output sample from which the vehicle stays in the hover set to the end: |CG error| < "
+               "simulation.recovery_position, speed < recovery_speed, tilt < recovery_tilt, |body rate| < "
+               "recovery_rate (undefined if it did not end inside it)",
+               [](const RunMetrics& m) { return m.recovery_time; }});
+  v.push_back(feature("altitude_loss", "m", "max(0, altitude of the CG at t = 0 - its lowest altitude)",
+                      &RunMetrics::altitude_loss));
+}
+
 std::vector<MetricSpec> pvtol_metrics() {
-  return {cost("cost_mu", 0, "(m + m/s) s",
+  std::vector<MetricSpec> v = {cost("cost_mu", 0, "(m + m/s) s",
                "int |mu - mu_r| dt, mu = (lambda_x, sigma_x, lambda_y, sigma_y) at the control point of the "
                "plant's epsilon (Table 3.1 row 1)"),
           cost("cost_u1", 1, "m/s", "int (|u1| - g) dt (Table 3.1 row 2)"),
@@ -47,10 +58,12 @@ std::vector<MetricSpec> pvtol_metrics() {
           feature("peak_abs_u2", "rad/s^2", "max |u2|", &RunMetrics::peak_abs_u2),
           feature("final_theta", "rad", "roll angle theta at the end", &RunMetrics::final_angle),
           feature("turns", "-", "(theta_end - theta_0) / 2 pi: net roll rotation in turns", &RunMetrics::turns)};
+  add_recovery_metrics(v);
+  return v;
 }
 
 std::vector<MetricSpec> rigid_body_metrics() {
-  return {cost("cost_mu", 0, "(m + m/s) s",
+  std::vector<MetricSpec> v = {cost("cost_mu", 0, "(m + m/s) s",
                "int |[lambda - lambda_r; sigma - lambda_r']| dt at the control point c = Ixx/(m l) (2.46) "
                "(the 6DOF form of Table 3.1 row 1; the CG when l = 0)"),
           cost("cost_u1", 1, "m/s", "int (|Tz|/m - g) dt (the 6DOF form of Table 3.1 row 2)"),
@@ -70,6 +83,8 @@ std::vector<MetricSpec> rigid_body_metrics() {
           feature("initial_u1", "m/s^2", "Tz/m at t = 0", &RunMetrics::initial_u1),
           feature("peak_abs_u2", "rad/s^2", "max |(tau_x, tau_y)|/Ixx", &RunMetrics::peak_abs_u2),
           feature("final_tilt", "rad", "angle of the thrust axis from Ez at the end", &RunMetrics::final_angle)};
+  add_recovery_metrics(v);
+  return v;
 }
 
 const std::vector<std::string>& pvtol_state_columns() {

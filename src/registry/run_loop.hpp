@@ -53,7 +53,7 @@ RunResult run_closed_loop(const Scenario& s, const Controller& controller, bool 
   RunResult r;
   r.plant = &plant_entry(s.model.type);
   if (record_series) r.series.columns = run_columns(s);
-  MetricsAccumulator acc(s.simulation.settle_tolerance);
+  MetricsAccumulator acc(s.simulation.settle_tolerance, s.simulation.hover);
   auto& data = r.series.data;
   auto on_sample = [&](double t, const typename Loop::State& xs, const typename Loop::Output& out) {
     const auto k = loop.kinematics(xs);

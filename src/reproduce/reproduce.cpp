@@ -16,6 +16,8 @@
 #include "io/run_output.hpp"
 #include "registry/registry.hpp"
 #include "reproduce/data_dir.hpp"
+#include "reproduce/recovery.hpp"
+#include "reproduce/runs_table.hpp"
 
 namespace vtolkit::app {
 namespace fs = std::filesystem;
@@ -427,46 +429,6 @@ ReproduceResult reproduce_chapter5(const ReproduceOptions& o) {
 }
 
 
-/// runs.csv of a campaign as columns of text (the message column is comma-free, campaign.cpp).
-struct RunsTable {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    throw std::runtime_error("runs.csv: no column " + name);
-  }
-  double number(std::size_t row, const std::string& name) const {
-    const std::string& v = rows[row][col(name)];
-    return v.empty() ? NAN : std::strtod(v.c_str(), nullptr);
-  }
-};
-
-RunsTable read_runs(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  RunsTable t;
-  auto split = [](const std::string& line) {
-    std::vector<std::string> f;
-    std::string cur;
-    for (char ch : line) {
-      if (ch == ',') {
-        f.push_back(cur);
-        cur.clear();
-      } else {
-        cur += ch;
-      }
-    }
-    f.push_back(cur);
-    return f;
-  };
-  std::string line;
-  if (std::getline(in, line)) t.header = split(line);
-  while (std::getline(in, line))
-    if (!line.empty()) t.rows.push_back(split(line));
-  return t;
-}
-
 /// The comparison of one campaign's rows of a controller label: statistics over its runs.
 struct Chapter6Row {
   std::size_t runs = 0, ok = 0, settled = 0;
@@ -474,12 +436,6 @@ struct Chapter6Row {
          cost_thrust = 0, iterations_mean = 0, iterations_max = NAN, failures = 0;
 };
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /// Means over the runs that ended ok; the failure count summed over every run.
 Chapter6Row chapter6_row(const RunsTable& t, const std::string& label) {
@@ -610,6 +566,7 @@ const std::vector<ReproductionInfo>& reproductions() {
     for (const auto& f : figures()) v.push_back(f.info);
     for (const auto& c : campaign_infos()) v.push_back(c);
     v.push_back(fig_2_12_info());
+    v.push_back(recovery_info());
     return v;
   }();
   return all;
@@ -627,6 +584,7 @@ ReproduceResult reproduce(const std::string& name, const ReproduceOptions& optio
   if (name == "chapter5") return reproduce_chapter5(o);
   if (name == "chapter6") return reproduce_chapter6(o);
   if (name == "fig2.12") return reproduce_fig_2_12(o);
+  if (name == "recovery") return reproduce_recovery(o);
   std::string names;
   for (const auto& r : reproductions()) names += (names.empty() ? "" : ", ") + r.name;
   throw ConfigError("<command line>", 1, 1, "reproduce", "unknown reproduction \"" + name + "\"; expected one of: " + names);

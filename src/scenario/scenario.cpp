@@ -308,6 +308,10 @@ const std::vector<NumericKey>& numeric_keys() {
       {"simulation.divergence_threshold",
        [](Scenario& s, double v) { s.simulation.options.divergence_threshold = v; }},
       {"simulation.settle_tolerance", [](Scenario& s, double v) { s.simulation.settle_tolerance = v; }},
+      {"simulation.recovery_position", [](Scenario& s, double v) { s.simulation.hover.position = v; }},
+      {"simulation.recovery_speed", [](Scenario& s, double v) { s.simulation.hover.speed = v; }},
+      {"simulation.recovery_tilt", [](Scenario& s, double v) { s.simulation.hover.tilt = v; }},
+      {"simulation.recovery_rate", [](Scenario& s, double v) { s.simulation.hover.rate = v; }},
       // the constant wind of model.aero (campaigns sample it; a copy: the parsed model is shared)
       {"model.aero.wind.x", [](Scenario& s, double v) { set_wind(s, 0, v); }},
       {"model.aero.wind.y", [](Scenario& s, double v) { set_wind(s, 1, v); }},

@@ -13,6 +13,7 @@
 
 #include "registry/parameters.hpp"
 #include "scenario/config_error.hpp"
+#include "vtolkit/sim/metrics.hpp"
 #include "vtolkit/sim/simulate.hpp"
 
 namespace vtolkit::app {
@@ -89,6 +90,7 @@ struct InitialStateConfig {
 struct SimulationConfig {
   SimulationOptions options;
   double settle_tolerance = 0.05;
+  HoverSet hover;  ///< simulation.recovery_*: the hover set of recovery_time
 };
 
 struct Scenario {

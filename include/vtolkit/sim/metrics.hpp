@@ -14,6 +14,20 @@
 
 namespace vtolkit {
 
+/// The hover set of the recovery metrics (docs/metrics.md#recovery): the vehicle has recovered
+/// while its CG is within `position` of the reference (position and velocity error, as
+/// error_cg), moves slower than `speed`, is tilted less than `tilt` from upright and turns slower
+/// than `rate`.
+struct HoverSet {
+  double position = 0.5;  ///< [m, m/s] bound on error_cg
+  double speed = 0.1;     ///< [m/s]
+  double tilt = 0.1;      ///< [rad]
+  double rate = 0.1;      ///< [rad/s]
+  bool contains(const PlantSample& p) const noexcept {
+    return p.error_cg < position && p.speed < speed && p.tilt < tilt && p.rate < rate;
+  }
+};
+
 /// The features every plant's metrics are made of (the registry names them per plant).
 struct RunMetrics {
   static constexpr int max_costs = 8;
@@ -32,12 +46,20 @@ struct RunMetrics {
   std::optional<double> settle_time;  ///< time the control-point error last fell below the
                                       ///< tolerance, interpolated between samples (none: not settled)
   double settle_tolerance = 0.05;
+  /// the first output sample from which the vehicle stays inside the hover set to the end
+  /// (none: the run did not complete or ended outside it)
+  std::optional<double> recovery_time;
+  double altitude_loss = 0;  ///< max(0, altitude at t = 0 - lowest altitude) [m]
+  HoverSet hover;
 };
 
 /// Accumulates the sampled features; `finish` takes the integrated costs.
 class MetricsAccumulator {
  public:
-  explicit MetricsAccumulator(double settle_tolerance) { m_.settle_tolerance = settle_tolerance; }
+  explicit MetricsAccumulator(double settle_tolerance, const HoverSet& hover = {}) {
+    m_.settle_tolerance = settle_tolerance;
+    m_.hover = hover;
+  }
 
   /// A point on the trajectory (sample or accepted step).
   void point(const PlantSample& p) noexcept {
@@ -46,13 +68,21 @@ class MetricsAccumulator {
     m_.peak_u1 = std::max(m_.peak_u1, p.u1);
     m_.min_u1 = std::min(m_.min_u1, p.u1);
     m_.peak_abs_u2 = std::max(m_.peak_abs_u2, std::abs(p.u2));
+    min_altitude_ = std::min(min_altitude_, p.altitude);
   }
   /// A sample on the output grid (in time order).
   void sample(double t, const PlantSample& p) noexcept {
     if (first_) {
       m_.initial_u1 = p.u1;
       angle0_ = p.angle;
+      altitude0_ = p.altitude;
       first_ = false;
+    }
+    if (!m_.hover.contains(p)) {
+      outside_hover_ = true;
+    } else if (outside_hover_) {  // back inside: recovered here unless it leaves again
+      recovered_at_ = t;
+      outside_hover_ = false;
     }
     point(p);
     const double tol = m_.settle_tolerance, mu = p.mu;
@@ -77,6 +107,8 @@ class MetricsAccumulator {
     m.turns = (m.final_angle - angle0_) / 6.283185307179586476925286766559;
     // settled only if the run completed and the last sample is inside the tolerance
     if (completed && m.final_mu < m.settle_tolerance) m.settle_time = any_outside_ ? last_outside_ : 0.0;
+    if (completed && !first_ && !outside_hover_) m.recovery_time = recovered_at_;
+    m.altitude_loss = first_ ? 0.0 : std::max(0.0, altitude0_ - min_altitude_);
     return m;
   }
 
@@ -85,6 +117,8 @@ class MetricsAccumulator {
   bool first_ = true, any_outside_ = false;
   bool first_sample_ = true;
   double angle0_ = 0, last_outside_ = 0, prev_t_ = 0, prev_mu_ = 0;
+  bool outside_hover_ = false;
+  double recovered_at_ = 0, altitude0_ = 0, min_altitude_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace vtolkit

@@ -36,6 +36,11 @@ struct PlantSample {
   double u1 = 0;        ///< primary thrust per unit mass [m/s^2] (PVTOL: u1)
   double u2 = 0;        ///< PVTOL: u2 [rad/s^2]; rigid body: |(tau_x, tau_y)|/Ixx [rad/s^2]
   double angle = 0;     ///< PVTOL: roll theta [rad]; rigid body: tilt of the thrust axis from Ez [rad]
+  // what the recovery metrics read (docs/metrics.md#recovery)
+  double altitude = 0;  ///< height of the CG [m] (PVTOL: y; rigid body: z; both along -gravity)
+  double speed = 0;     ///< |velocity of the CG| [m/s]
+  double tilt = 0;      ///< angle of the thrust axis from upright, in [0, pi] [rad]
+  double rate = 0;      ///< |body rate| [rad/s] (PVTOL: |omega|)
 };
 
 /// The PVTOL (2.24) with input coupling epsilon: Pvtol, or a model with its interface
@@ -83,8 +88,11 @@ struct PvtolPlantOf : Dynamics {
   PlantSample sample(const Kinematics& k, const Input& u, const Reference& r) const noexcept {
     using std::sqrt;
     const ControlPointState<S> p = control_point(k);
+    using std::abs;
     const S ex = k.cg.x - r.x, evx = k.cg.vx - r.vx, ey = k.cg.y - r.y, evy = k.cg.vy - r.vy;
-    return {mu_norm(p, r), sqrt(ex * ex + evx * evx + ey * ey + evy * evy), u.u1, u.u2, p.theta};
+    return {mu_norm(p, r), sqrt(ex * ex + evx * evx + ey * ey + evy * evy), u.u1, u.u2, p.theta,
+            k.cg.y,        std::hypot(k.cg.vx, k.cg.vy),
+            abs(std::remainder(p.theta, 6.283185307179586476925286766559)), abs(k.cg.omega)};
   }
 };
 
@@ -134,9 +142,10 @@ struct RigidBodyPlant : Dynamics {
     using std::sqrt;
     const auto& p = this->params;
     const Vec3<S> e = k.state.position - r.p, e_dot = k.state.velocity - r.v;
+    const S tilt = std::acos(std::clamp(k.R(2, 2), -1.0, 1.0));
     return {mu_norm(k, r), sqrt(e.squaredNorm() + e_dot.squaredNorm()), u.thrust / p.mass,
-            std::hypot(u.torque.x(), u.torque.y()) / p.inertia.x(),
-            std::acos(std::clamp(k.R(2, 2), -1.0, 1.0))};
+            std::hypot(u.torque.x(), u.torque.y()) / p.inertia.x(), tilt, k.state.position.z(),
+            k.state.velocity.norm(), tilt, k.state.body_rate.norm()};
   }
 };
 
