@@ -116,6 +116,8 @@ ReproduceResult reproduce_recovery(const ReproduceOptions& o) {
       const Row r = row_of(runs, v.label);
       double lo = NAN, hi = NAN;
       if (r.runs) wilson_interval(double(r.recovered), double(r.runs), lo, hi);
+      lo = std::clamp(lo, 0.0, 1.0) < 1e-12 ? 0.0 : lo;  // the interval's rounding at k = 0
+      hi = 1.0 - hi < 1e-12 ? 1.0 : hi;
       std::string not_ok;
       for (const auto& [st, n] : r.statuses) not_ok += (not_ok.empty() ? "" : ", ") + std::to_string(n) + " " + st;
       const std::string rate = num(r.runs ? 100.0 * double(r.recovered) / double(r.runs) : NAN) + "%";
