@@ -1,9 +1,11 @@
 name: chapter7_robustness
 description: >
-  Robustness to the plant's high-frequency CN error (docs/chapter7_filter.md sections 1 and 7): paired
-  runs of filter-based backstepping (omega_n = 20 and 80 rad/s) and the Chapter 6 aero-aware cascade with the
+  Robustness to the plant's high-frequency CN error (docs/chapter7_filter.md sections 1 and 7; `vtolkit
+  reproduce chapter7`): paired runs of filter-based backstepping (omega_n = 20 and 80 rad/s), full
+  backstepping with dynamic extension (docs/chapter7.md, its default gains k = 1, 1.5, 2, 2.5) and the
+  Chapter 6 aero-aware cascade with the
   numerical inverse (attitude gains d1 = 16, d2 = 8, the filter design's inner-loop gains), both with
-  the plant's nominal first-order drag as their model, on the Chapter 6 climbing helix (radius 20 m,
+  the plant's nominal first-order drag as their model (all three), on the Chapter 6 climbing helix (radius 20 m,
   0.5 rad/s: 10 m/s, Re ~ 1.7e5) in a 3 m/s crosswind. The plant's CN carries
   (1 + eps sin(k Re/1e5) sin(4 alpha)): run i takes eps = [0, 0.1, 0.3][i mod 3] and
   k = [5, 50][i mod 2], so each block of 6 runs is the 6 combinations (8 runs each), and a random start within
@@ -32,6 +34,10 @@ controllers:
     type: filter-backstepping
     gains: {c11: 1, c12: 2, c21: 1, c22: 2, k1: 16, k2: 8}
     filter: {omega_n: 80, zeta: 1.0}
+    reference: {type: helix, centre: {x: -20, y: 0, z: 0}, radius: 20, rate: 0.5, climb: 0.5}
+  full-backstepping:
+    type: full-backstepping
+    gains: {k1: 1.0, k2: 1.5, k3: 2.0, k4: 2.5}
     reference: {type: helix, centre: {x: -20, y: 0, z: 0}, radius: 20, rate: 0.5, climb: 0.5}
   aero-cascade:
     type: aero-cascade

@@ -16,6 +16,7 @@
 #include "io/run_output.hpp"
 #include "registry/registry.hpp"
 #include "reproduce/data_dir.hpp"
+#include "reproduce/chapter7.hpp"
 #include "reproduce/recovery.hpp"
 #include "reproduce/runs_table.hpp"
 
@@ -572,6 +573,7 @@ const std::vector<ReproductionInfo>& reproductions() {
     for (const auto& f : figures()) v.push_back(f.info);
     for (const auto& c : campaign_infos()) v.push_back(c);
     v.push_back(fig_2_12_info());
+    v.push_back(chapter7_info());
     v.push_back(recovery_info());
     return v;
   }();
@@ -590,6 +592,7 @@ ReproduceResult reproduce(const std::string& name, const ReproduceOptions& optio
   if (name == "chapter5") return reproduce_chapter5(o);
   if (name == "chapter6") return reproduce_chapter6(o);
   if (name == "fig2.12") return reproduce_fig_2_12(o);
+  if (name == "chapter7") return reproduce_chapter7(o);
   if (name == "recovery") return reproduce_recovery(o);
   std::string names;
   for (const auto& r : reproductions()) names += (names.empty() ? "" : ", ") + r.name;

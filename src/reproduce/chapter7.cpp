@@ -1,0 +1,134 @@
+#include "reproduce/chapter7.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "campaign/campaign.hpp"
+#include "campaign/statistics.hpp"
+#include "reproduce/runs_table.hpp"
+
+namespace vtolkit::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kBase = "full-backstepping";  // the design the hypothesis is about
+constexpr const char* kEps = "model.aero.cn_error.epsilon";
+constexpr const char* kWave = "model.aero.cn_error.k";
+
+std::string num(double v, int prec = 3) {
+  if (!std::isfinite(v)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*g", prec, v);
+  return b;
+}
+
+/// "w/n = p% [lo, hi]" for w wins of n pairs (Wilson 95%).
+std::string wins(std::size_t w, std::size_t n) {
+  if (n == 0) return "-";
+  double lo = 0, hi = 1;
+  wilson_interval(double(w), double(n), lo, hi);
+  lo = lo < 1e-12 ? 0.0 : lo;
+  hi = 1 - hi < 1e-12 ? 1.0 : hi;
+  return std::to_string(w) + "/" + std::to_string(n) + " [" + num(100 * lo) + ", " + num(100 * hi) + "]%";
+}
+
+}  // namespace
+
+ReproductionInfo chapter7_info() {
+  return {"chapter7",
+          "Chapter 7 (docs/chapter7.md#robustness): is filter-based backstepping more robust to high-frequency "
+          "modelling error than full backstepping with dynamic extension? Paired runs on the 10 m/s helix with "
+          "the plant's CN x (1 + eps sin(k Re/Re_ref) sin(4 alpha)), eps in {0, 0.1, 0.3}, k in {5, 50}; the "
+          "Chapter 6 cascade as a further row",
+          "scenarios/chapter7/robustness.yaml"};
+}
+
+ReproduceResult reproduce_chapter7(const ReproduceOptions& o) {
+  ReproduceResult res;
+  res.output_dir = o.output_dir;
+  std::vector<Override> fewer;
+  if (o.runs) fewer.push_back({"runs", std::to_string(o.runs)});
+  const std::string file = (fs::path(o.data_dir) / "scenarios" / "chapter7" / "robustness.yaml").string();
+  const CampaignSpec spec = load_campaign_file(file, fewer);
+  CampaignOptions co;
+  co.output_dir = (fs::path(o.output_dir) / "robustness").string();
+  co.threads = o.threads;
+  run_campaign(spec, co);
+  res.files.push_back(co.output_dir + "/runs.csv");
+  res.files.push_back(co.output_dir + "/summary.json");
+  const RunsTable t = read_runs(co.output_dir + "/runs.csv");
+
+  // cell (eps, k) -> run -> controller -> row index
+  std::map<std::pair<double, double>, std::map<std::string, std::map<std::string, std::size_t>>> cells;
+  const std::size_t c_run = t.col("run"), c_label = t.col("controller");
+  for (std::size_t i = 0; i < t.rows.size(); ++i)
+    cells[{t.number(i, kEps), t.number(i, kWave)}][t.rows[i][c_run]][t.rows[i][c_label]] = i;
+  const auto ok = [&](std::size_t i) { return t.rows[i][t.col("status")] == "ok"; };
+
+  std::ostringstream s;
+  char line[512];
+  s << "Chapter 7 robustness (" << spec.runs
+    << " paired runs: the 10 m/s climbing helix in a 3 m/s crosswind, a start within 1 m; the plant's CN x (1 + "
+       "eps sin(k Re/1e5) sin(4 alpha)), unknown to every controller; 20 s)\n";
+  s << "means over the runs that ended ok: |e(20)| final error, int|e| tracking, int|T-mg| thrust effort, "
+       "int|u2| lateral effort\n";
+  const char* metrics[] = {"final_mu", "cost_mu", "cost_thrust", "cost_u2"};
+  for (const auto& [cell, runs] : cells) {
+    s << "\neps = " << num(cell.first) << ", k = " << num(cell.second) << " (" << runs.size() << " runs)\n";
+    std::snprintf(line, sizeof line, "%-20s %6s %10s %10s %12s %12s\n", "controller", "ok", "|e(20)|", "int|e|",
+                  "int|T-mg|", "int|u2|");
+    s << line;
+    for (const auto& v : spec.controllers) {
+      std::size_t n = 0, n_ok = 0;
+      double sum[4] = {0, 0, 0, 0};
+      for (const auto& [run, by] : runs) {
+        const auto it = by.find(v.label);
+        if (it == by.end()) continue;
+        ++n;
+        if (!ok(it->second)) continue;
+        ++n_ok;
+        for (int m = 0; m < 4; ++m) sum[m] += t.number(it->second, metrics[m]);
+      }
+      const double d = n_ok ? double(n_ok) : NAN;
+      std::snprintf(line, sizeof line, "%-20s %2zu/%-3zu %10s %10s %12s %12s\n", v.label.c_str(), n_ok, n,
+                    num(sum[0] / d).c_str(), num(sum[1] / d).c_str(), num(sum[2] / d).c_str(),
+                    num(sum[3] / d).c_str());
+      s << line;
+    }
+  }
+  // the hypothesis: paired win rates against full backstepping over the runs with a modelling error
+  s << "\nagainst " << kBase
+    << " over the runs with eps > 0 (paired; a win = lower value; 95% Wilson interval):\n";
+  std::snprintf(line, sizeof line, "%-20s %-7s %28s %28s %28s\n", "controller", "k", "tracking int|e|",
+                "thrust effort int|T-mg|", "lateral effort int|u2|");
+  s << line;
+  for (const auto& v : spec.controllers) {
+    if (v.label == kBase) continue;
+    for (const double k : {5.0, 50.0, NAN}) {
+      std::size_t w[3] = {0, 0, 0}, n = 0;
+      for (const auto& [cell, runs] : cells) {
+        if (!(cell.first > 0) || (std::isfinite(k) && cell.second != k)) continue;
+        for (const auto& [run, by] : runs) {
+          const auto a = by.find(v.label), b = by.find(kBase);
+          if (a == by.end() || b == by.end() || !ok(a->second) || !ok(b->second)) continue;
+          ++n;
+          const char* pm[] = {"cost_mu", "cost_thrust", "cost_u2"};
+          for (int m = 0; m < 3; ++m) w[m] += t.number(a->second, pm[m]) < t.number(b->second, pm[m]);
+        }
+      }
+      std::snprintf(line, sizeof line, "%-20s %-7s %28s %28s %28s\n", v.label.c_str(),
+                    std::isfinite(k) ? num(k).c_str() : "all", wins(w[0], n).c_str(), wins(w[1], n).c_str(),
+                    wins(w[2], n).c_str());
+      s << line;
+    }
+  }
+  s << "files under " << o.output_dir << "\n";
+  res.report = s.str();
+  return res;
+}
+
+}  // namespace vtolkit::app
