@@ -162,6 +162,8 @@ std::string campaign_run_rows(const CampaignSpec& c, std::uint64_t i) {
   std::string text;
   for (const auto& v : c.controllers) {
     Scenario s = v.scenario;
+    s.sensors.seed = c.seed;  // the sensor noise of run i: keyed by (campaign seed, run index, sample)
+    s.sensors.run = i;
     std::string invalid;
     bool sampled_quaternion = false;
     for (std::size_t k = 0; k < keys.size() && invalid.empty(); ++k) {

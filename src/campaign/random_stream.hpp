@@ -14,9 +14,10 @@ namespace vtolkit::app {
 
 class RandomStream {
  public:
-  RandomStream(std::uint64_t seed, std::uint64_t run, std::uint32_t stream) noexcept {
+  /// The stream starts at block `first_block` (one block: two 64-bit draws, one normal()).
+  RandomStream(std::uint64_t seed, std::uint64_t run, std::uint32_t stream, std::uint32_t first_block = 0) noexcept {
     key_ = {{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
-    ctr_ = {{static_cast<std::uint32_t>(run), static_cast<std::uint32_t>(run >> 32), stream, 0u}};
+    ctr_ = {{static_cast<std::uint32_t>(run), static_cast<std::uint32_t>(run >> 32), stream, first_block}};
   }
 
   /// Uniform in (0, 1].

@@ -73,7 +73,17 @@ std::vector<ComponentSpec> build() {
                 section("model", "the plant (section)"),
                 section("controller", "the controller (section)"),
                 section("initial_state", "the initial state (section)"),
-                section("simulation", "integration and output (section)")}});
+                section("simulation", "integration and output (section)"),
+                [] {
+                  ParamSpec p = section("actuators", "actuator limits and lag (section, optional; docs/realism.md)");
+                  p.required = false;
+                  return p;
+                }(),
+                [] {
+                  ParamSpec p = section("sensors", "sensor noise and bias, sampled-data mode (section, optional)");
+                  p.required = false;
+                  return p;
+                }()}});
   v.push_back({"model", "pvtol",
                "Planar VTOL rigid body in CG coordinates with input coupling eps. State: x, y [m], "
                "vx, vy [m/s], theta [rad], omega [rad/s]; inputs u1 [m/s^2] (thrust per unit "
@@ -176,6 +186,8 @@ std::vector<ComponentSpec> build() {
         positive("fixed_step", "1.0e-3", "s", "rk4 step"),
         nonnegative("control_rate", "0", "Hz",
                     "sampled-data control: controller rate with inputs held (0 = continuous)"),
+        nonnegative("control_delay", "0", "s",
+                    "sampled-data computation delay: the command of sample t_k acts from t_k + delay (< 1/control_rate)"),
         [] {
           ParamSpec p = positive("max_steps", "10000000", "-", "accepted steps before max_steps");
           p.kind = ParamKind::integer;
@@ -194,6 +206,41 @@ std::vector<ComponentSpec> build() {
         positive("settle_tolerance", "0.05", "-", "|mu| band for the settling time")};
     v.push_back(std::move(s));
   }
+  v.push_back({"actuators", "",
+               "Actuator limits and first-order lag between the controller's command and the plant's "
+               "input, for every controller (optional section; absent keys are off). Units are the plant's "
+               "input units: pvtol u1 [m/s^2], u2 [rad/s^2]; vtol6 Tz [N], tau [N m]; symmetric-vtol "
+               "Tz, Tx, Ty [N], tau_z [N m].",
+               "docs/realism.md#actuators",
+               {num("thrust_min", "-inf", "m/s^2 | N", "lower limit of the primary thrust (u1 or Tz)"),
+                num("thrust_max", "inf", "m/s^2 | N", "upper limit of the primary thrust (u1 or Tz)"),
+                num("torque_max", "inf", "rad/s^2 | N m",
+                    "limit of |u2| (pvtol), of each |tau_i| (vtol6), of |tau_z| (symmetric-vtol)", 0, true),
+                only_for(num("lateral_max", "inf", "N", "limit of |Tx| and |Ty| (symmetric-vtol)", 0, true),
+                         {"symmetric-vtol"}),
+                num("thrust_rate_max", "inf", "m/s^3 | N/s",
+                    "limit of the rate of the applied thrust (needs time_constant > 0)", 0, true),
+                nonnegative("time_constant", "0", "s",
+                            "first-order lag tau of every channel, a' = (sat(u) - a)/tau (0 = none)")}});
+  v.push_back({"sensors", "",
+               "Sensor noise and bias of the sampled-data mode (needs simulation.control_rate > 0): the "
+               "controller sees the state plus std * N(0, 1) + bias on every component, drawn per controller "
+               "sample from the Random123 stream keyed by (seed, run, sample); a campaign keys it by its seed "
+               "and the run index. 6DOF attitude: a small body-frame rotation of that size.",
+               "docs/realism.md#sensors",
+               {nonnegative("position_std", "0", "m", "position noise std"),
+                nonnegative("velocity_std", "0", "m/s", "velocity noise std"),
+                nonnegative("attitude_std", "0", "rad", "attitude noise std (pvtol: theta; 6DOF: per body axis)"),
+                nonnegative("rate_std", "0", "rad/s", "body-rate noise std"),
+                num("position_bias", "0", "m", "position bias (every component)"),
+                num("velocity_bias", "0", "m/s", "velocity bias (every component)"),
+                num("attitude_bias", "0", "rad", "attitude bias (pvtol: theta; 6DOF: every body axis)"),
+                num("rate_bias", "0", "rad/s", "body-rate bias (every component)"),
+                [] {
+                  ParamSpec p = nonnegative("seed", "0", "-", "noise seed of a single run (a campaign uses its own)");
+                  p.kind = ParamKind::integer;
+                  return p;
+                }()}});
   return v;
 }
 

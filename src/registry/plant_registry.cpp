@@ -27,6 +27,13 @@ MetricSpec settle() {
           [](const RunMetrics& m) { return m.settle_time; }};
 }
 
+MetricSpec time_saturated() {
+  return feature("time_saturated", "s",
+                 "time the command lay outside the actuator limits (section actuators): output-sample intervals "
+                 "whose left sample is saturated, summed (0 without limits)",
+                 &RunMetrics::time_saturated);
+}
+
 std::vector<MetricSpec> pvtol_metrics() {
   return {cost("cost_mu", 0, "(m + m/s) s",
                "int |mu - mu_r| dt, mu = (lambda_x, sigma_x, lambda_y, sigma_y) at the control point of the "
@@ -46,7 +53,8 @@ std::vector<MetricSpec> pvtol_metrics() {
           feature("initial_u1", "m/s^2", "u1 at t = 0", &RunMetrics::initial_u1),
           feature("peak_abs_u2", "rad/s^2", "max |u2|", &RunMetrics::peak_abs_u2),
           feature("final_theta", "rad", "roll angle theta at the end", &RunMetrics::final_angle),
-          feature("turns", "-", "(theta_end - theta_0) / 2 pi: net roll rotation in turns", &RunMetrics::turns)};
+          feature("turns", "-", "(theta_end - theta_0) / 2 pi: net roll rotation in turns", &RunMetrics::turns),
+          time_saturated()};
 }
 
 std::vector<MetricSpec> rigid_body_metrics() {
@@ -69,7 +77,10 @@ std::vector<MetricSpec> rigid_body_metrics() {
           feature("min_u1", "m/s^2", "min Tz/m", &RunMetrics::min_u1),
           feature("initial_u1", "m/s^2", "Tz/m at t = 0", &RunMetrics::initial_u1),
           feature("peak_abs_u2", "rad/s^2", "max |(tau_x, tau_y)|/Ixx", &RunMetrics::peak_abs_u2),
-          feature("final_tilt", "rad", "angle of the thrust axis from Ez at the end", &RunMetrics::final_angle)};
+          feature("final_tilt", "rad", "angle of the thrust axis from Ez at the end", &RunMetrics::final_angle),
+          feature("peak_thrust", "N", "max Tz applied (after the actuators)", &RunMetrics::peak_thrust),
+          feature("peak_torque", "N m", "max |tau| applied (after the actuators)", &RunMetrics::peak_torque),
+          time_saturated()};
 }
 
 const std::vector<std::string>& pvtol_state_columns() {
@@ -217,6 +228,43 @@ RigidBodyAppPlant make_rigid_body_plant(const Scenario& s) {
   configure_aero(p, s.model.aero.get());
   p.control_point_offset = control_point_offset(s.model);
   return p;
+}
+
+Actuators<2> scenario_actuators(const Scenario& s, const PvtolAppPlant*) {
+  const ActuatorConfig& c = s.actuators;
+  Actuators<2> a;
+  a.lower = {c.thrust_min, -c.torque_max};  // (u1, u2)
+  a.upper = {c.thrust_max, c.torque_max};
+  a.rate_max[0] = c.thrust_rate_max;
+  a.time_constant = c.time_constant;
+  return a;
+}
+
+Actuators<4> scenario_actuators(const Scenario& s, const RigidBodyAppPlant*) {
+  const ActuatorConfig& c = s.actuators;
+  Actuators<4> a;
+  a.lower[0] = c.thrust_min;  // (Tz, tau_x, tau_y, tau_z)
+  a.upper[0] = c.thrust_max;
+  for (int i = 1; i < 4; ++i) a.upper[i] = c.torque_max;
+  if (s.model.type == "symmetric-vtol") {  // tau = (l Ty, -l Tx, tau_z): |Tx|, |Ty| <= lateral_max
+    const double l = std::abs(rigid_body_of(s.model).eccentricity);
+    a.upper[1] = a.upper[2] = c.lateral_max < ActuatorConfig::inf ? l * c.lateral_max : ActuatorConfig::inf;
+  }
+  for (int i = 1; i < 4; ++i) a.lower[i] = -a.upper[i];
+  a.rate_max[0] = c.thrust_rate_max;
+  a.time_constant = c.time_constant;
+  return a;
+}
+
+SensorNoise scenario_sensors(const Scenario& s, const NoiseSource* source) {
+  const SensorConfig& c = s.sensors;
+  SensorNoise n;
+  n.position_std = c.position_std, n.velocity_std = c.velocity_std;
+  n.attitude_std = c.attitude_std, n.rate_std = c.rate_std;
+  n.position_bias = c.position_bias, n.velocity_bias = c.velocity_bias;
+  n.attitude_bias = c.attitude_bias, n.rate_bias = c.rate_bias;
+  n.source = source;
+  return n;
 }
 
 std::vector<std::string> plant_columns(const Scenario& s) {

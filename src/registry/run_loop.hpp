@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aero/aero_config.hpp"
+#include "campaign/random_stream.hpp"
 #include "registry/registry.hpp"
 #include "vtolkit/math/rotation.hpp"
 #include "vtolkit/sim/closed_loop.hpp"
@@ -34,6 +35,25 @@ void append_plant_row(std::vector<double>& data, const RigidBodyAppPlant& plant,
                       const RigidBodyAppPlant::Kinematics& k, const RigidBodyAppPlant::Input& u,
                       const RigidBodyAppPlant::Reference& r);
 
+/// The scenario's actuators (section `actuators`) as channel limits of the plant's input.
+Actuators<2> scenario_actuators(const Scenario& s, const PvtolAppPlant*);
+Actuators<4> scenario_actuators(const Scenario& s, const RigidBodyAppPlant*);
+
+/// The sensor noise source of the application: Random123's Philox keyed by (seed, run), sample k
+/// reading the stream kSensorStream from block 12 k (12 normals per sample: one block each; the
+/// campaign's samplers use the streams 0, 1, ... of the same key, docs/realism.md#sensors).
+struct PhiloxSensorNoise final : NoiseSource {
+  static constexpr std::uint32_t kSensorStream = 0x80000000u;
+  std::uint64_t seed = 0, run = 0;
+  PhiloxSensorNoise(std::uint64_t s, std::uint64_t r) : seed(s), run(r) {}
+  void standard_normals(std::uint64_t k, double* out, int n) const noexcept override {
+    RandomStream rs(seed, run, kSensorStream, static_cast<std::uint32_t>(12 * k));
+    for (int i = 0; i < n; ++i) out[i] = rs.normal();
+  }
+};
+/// The scenario's sensors (section `sensors`) reading `source`.
+SensorNoise scenario_sensors(const Scenario& s, const NoiseSource* source);
+
 /// The initial plant state of a scenario, per plant.
 inline PvtolState<double> scenario_state(const Scenario& s, const PvtolAppPlant*) { return initial_cg_state(s); }
 inline RigidBodyState<double> scenario_state(const Scenario& s, const RigidBodyAppPlant*) {
@@ -49,6 +69,9 @@ RunResult run_closed_loop(const Scenario& s, const Controller& controller, bool 
                           Diagnostics&& diagnostics, const RowSink* sink = nullptr) {
   using Loop = ClosedLoop<Plant, Controller>;
   Loop loop{scenario_plant(s, static_cast<const Plant*>(nullptr)), controller};
+  loop.actuators = scenario_actuators(s, static_cast<const Plant*>(nullptr));
+  const PhiloxSensorNoise noise{s.sensors.seed, s.sensors.run};
+  loop.sensors = scenario_sensors(s, &noise);
   typename Loop::State x = loop.initial_state(scenario_state(s, static_cast<const Plant*>(nullptr)));
   RunResult r;
   r.plant = &plant_entry(s.model.type);
@@ -57,9 +80,9 @@ RunResult run_closed_loop(const Scenario& s, const Controller& controller, bool 
   auto& data = r.series.data;
   auto on_sample = [&](double t, const typename Loop::State& xs, const typename Loop::Output& out) {
     const auto k = loop.kinematics(xs);
-    const auto u = out.plant_input();
+    const auto u = loop.applied_input(xs, out.plant_input());  // the plant's input (actuators.hpp)
     const auto ref = loop.reference(t);
-    acc.sample(t, loop.plant.sample(k, u, ref));
+    acc.sample(t, loop.sample(t, xs, out));
     if (!record_series) return;
     append_plant_row(data, loop.plant, t, k, u, ref);
     diagnostics(data, t, loop, xs, out);

@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "aero/aero_config.hpp"
 #include "registry/parameters.hpp"
@@ -308,6 +309,25 @@ const std::vector<NumericKey>& numeric_keys() {
       {"simulation.divergence_threshold",
        [](Scenario& s, double v) { s.simulation.options.divergence_threshold = v; }},
       {"simulation.settle_tolerance", [](Scenario& s, double v) { s.simulation.settle_tolerance = v; }},
+      // actuators (docs/realism.md#actuators)
+      {"actuators.thrust_min", [](Scenario& s, double v) { s.actuators.thrust_min = v; }},
+      {"actuators.thrust_max", [](Scenario& s, double v) { s.actuators.thrust_max = v; }},
+      {"actuators.torque_max", [](Scenario& s, double v) { s.actuators.torque_max = v; }},
+      {"actuators.lateral_max", [](Scenario& s, double v) { s.actuators.lateral_max = v; }},
+      {"actuators.thrust_rate_max", [](Scenario& s, double v) { s.actuators.thrust_rate_max = v; }},
+      {"actuators.time_constant", [](Scenario& s, double v) { s.actuators.time_constant = v; }},
+      {"simulation.control_delay", [](Scenario& s, double v) { s.simulation.options.control_delay = v; }},
+      // sensors (docs/realism.md#sensors)
+      {"sensors.position_std", [](Scenario& s, double v) { s.sensors.position_std = v; }},
+      {"sensors.velocity_std", [](Scenario& s, double v) { s.sensors.velocity_std = v; }},
+      {"sensors.attitude_std", [](Scenario& s, double v) { s.sensors.attitude_std = v; }},
+      {"sensors.rate_std", [](Scenario& s, double v) { s.sensors.rate_std = v; }},
+      {"sensors.position_bias", [](Scenario& s, double v) { s.sensors.position_bias = v; }},
+      {"sensors.velocity_bias", [](Scenario& s, double v) { s.sensors.velocity_bias = v; }},
+      {"sensors.attitude_bias", [](Scenario& s, double v) { s.sensors.attitude_bias = v; }},
+      {"sensors.rate_bias", [](Scenario& s, double v) { s.sensors.rate_bias = v; }},
+      {"sensors.seed",  // validated 0 <= v <= kMaxInteger: the cast is defined
+       [](Scenario& s, double v) { s.sensors.seed = static_cast<std::uint64_t>(std::clamp(v, 0.0, kMaxInteger)); }},
       // the constant wind of model.aero (campaigns sample it; a copy: the parsed model is shared)
       {"model.aero.wind.x", [](Scenario& s, double v) { set_wind(s, 0, v); }},
       {"model.aero.wind.y", [](Scenario& s, double v) { set_wind(s, 1, v); }},
@@ -349,6 +369,19 @@ void assign_numbers(Scenario& sc, const std::string& section,
     for (const auto& k : numeric_keys())
       if (full == k.key) k.set(sc, node.as<double>());
   }
+}
+
+/// Cross-key checks of the actuators section (empty: consistent); the message starts with the key.
+std::string actuator_consistency(const ActuatorConfig& a) {
+  if (!(a.thrust_min < a.thrust_max)) {
+    std::ostringstream o;
+    o << "thrust_min " << a.thrust_min << " must be below actuators.thrust_max " << a.thrust_max;
+    return o.str();
+  }
+  if (a.thrust_rate_max < ActuatorConfig::inf && !(a.time_constant > 0))
+    return "thrust_rate_max needs actuators.time_constant > 0 (the rate limit acts on the lag's state; a pure "
+           "rate limiter is a discontinuous right-hand side)";
+  return {};
 }
 
 [[noreturn]] void fail_override(const Override& o, const std::string& message) {
@@ -635,6 +668,37 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
              period_given ? "simulation.sample_period" : "simulation.duration", m.str());
     }
   }
+  if (root["actuators"].IsDefined()) {  // optional: actuator limits and lag (docs/realism.md)
+    YAML::Node n = root["actuators"];
+    const auto v = P.validate(n, "actuators", *find_component("actuators", ""), {}, sc.model.type);
+    assign_numbers(sc, "actuators", v);
+    if (const std::string e = actuator_consistency(sc.actuators); !e.empty()) {
+      const char* key = e.rfind("thrust_rate_max", 0) == 0 ? "thrust_rate_max" : "thrust_min";
+      P.fail(v.count(key) ? v.at(key) : n, std::string("actuators.") + key, e);
+    }
+  }
+  if (root["sensors"].IsDefined()) {  // optional: sensor noise and bias (docs/realism.md#sensors)
+    YAML::Node n = root["sensors"];
+    const auto v = P.validate(n, "sensors", *find_component("sensors", ""));
+    assign_numbers(sc, "sensors", v);
+    if (sc.sensors.enabled() && !(sc.simulation.options.control_rate > 0)) {
+      const YAML::Node rate = std::as_const(root)["simulation"]["control_rate"];  // const: no key made
+      P.fail(rate.IsDefined() ? rate : n, "simulation.control_rate",
+             "sensors need sampled-data control: expected simulation.control_rate > 0 (the noise is drawn per "
+             "controller sample)");
+    }
+  }
+  {
+    const auto& o = sc.simulation.options;
+    const YAML::Node d = std::as_const(root)["simulation"]["control_delay"];  // const: no key made
+    if (o.control_delay > 0 && !(o.control_rate > 0 && o.control_delay < 1.0 / o.control_rate)) {
+      std::ostringstream m;
+      m << "expected a delay below one controller period (1/control_rate"
+        << (o.control_rate > 0 ? " = " + std::to_string(1.0 / o.control_rate) + " s" : std::string(", and control_rate > 0"))
+        << "), got " << o.control_delay;
+      P.fail(d, "simulation.control_delay", m.str());
+    }
+  }
   YAML::Emitter em;
   em << root;
   sc.resolved_yaml = em.c_str();
@@ -753,6 +817,20 @@ std::string set_scenario_number(Scenario& s, const std::string& key, double valu
       m << "sampled value " << value << " of " << key << " gives more than " << kMaxOutputRows << " output rows";
       return m.str();
     }
+  }
+  if (key.rfind("sensors.", 0) == 0 && key != "sensors.seed" && value != 0 &&
+      !(s.simulation.options.control_rate > 0))
+    return key + " needs sampled-data control (simulation.control_rate > 0)";
+  if (key == "simulation.control_delay" && value > 0 &&
+      !(s.simulation.options.control_rate > 0 && value < 1.0 / s.simulation.options.control_rate))
+    return "sampled value of simulation.control_delay is not below one controller period";
+  if (key.rfind("actuators.", 0) == 0) {
+    if (p && !p->applies_to(s.model.type))
+      return key + " applies to model.type " + p->plants.front() + " only, not " + s.model.type;
+    Scenario trial = s;
+    entry->set(trial, value);
+    if (const std::string e = actuator_consistency(trial.actuators); !e.empty())
+      return "sampled value of " + key + ": actuators." + e;
   }
   entry->set(s, value);
   for (auto& [k, v] : s.controller.values)  // controller defaults that follow the model

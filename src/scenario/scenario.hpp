@@ -3,6 +3,8 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -91,6 +93,31 @@ struct SimulationConfig {
   double settle_tolerance = 0.05;
 };
 
+/// The actuators between the controller's command and the plant (section `actuators`,
+/// docs/realism.md#actuators); the defaults are off. Units are the plant's input units: the PVTOL's
+/// u1 [m/s^2] and u2 [rad/s^2], the 6DOF models' Tz [N] and tau [N m] (symmetric-vtol: Tx, Ty [N]).
+struct ActuatorConfig {
+  static constexpr double inf = std::numeric_limits<double>::infinity();
+  double thrust_min = -inf, thrust_max = inf;  ///< u1 or Tz
+  double torque_max = inf;       ///< |u2| (pvtol); |tau_i| (vtol6); |tau_z| (symmetric-vtol)
+  double lateral_max = inf;      ///< |Tx|, |Ty| (symmetric-vtol)
+  double thrust_rate_max = inf;  ///< |d/dt| of the applied thrust (needs the lag)
+  double time_constant = 0;      ///< tau [s] of the first-order lag of every channel; 0 = none
+};
+
+/// Sensor noise and bias of the sampled-data mode (section `sensors`, docs/realism.md#sensors);
+/// the defaults are off. The noise of sample k is drawn from the Random123 stream keyed by
+/// (seed, run, k): a campaign sets seed and run to its seed and the run index.
+struct SensorConfig {
+  double position_std = 0, velocity_std = 0, attitude_std = 0, rate_std = 0;      ///< m, m/s, rad, rad/s
+  double position_bias = 0, velocity_bias = 0, attitude_bias = 0, rate_bias = 0;  ///< on every component
+  std::uint64_t seed = 0, run = 0;
+  bool enabled() const {
+    return position_std > 0 || velocity_std > 0 || attitude_std > 0 || rate_std > 0 || position_bias != 0 ||
+           velocity_bias != 0 || attitude_bias != 0 || rate_bias != 0;
+  }
+};
+
 struct Scenario {
   std::string source;  ///< file name (or "<string>") the scenario came from
   std::string name, description;
@@ -98,6 +125,8 @@ struct Scenario {
   ControllerConfig controller;
   InitialStateConfig initial_state;
   SimulationConfig simulation;
+  ActuatorConfig actuators;
+  SensorConfig sensors;
   std::string resolved_yaml;  ///< the scenario after overrides, as YAML (for summaries)
 };
 

@@ -5,15 +5,21 @@
 //   [0, plant_size)            plant state (Plant::write_state)
 //   [memory_offset, +M)        controller memory (Controller::Memory)
 //   [cost_offset, +cost_size)  the plant's integrated metrics (plants.hpp)
+//   [actuator_offset, +A)      the actuator states of the lag (actuators.hpp; zero and constant
+//                              without one, so an actuator-free run is the same run bit for bit)
 //
 // Time is simulate()'s time, handed to the controller (references are functions of time); the
 // kinematics (cos/sin of the roll, R(q)) are computed once per evaluation and shared by the
 // controller, the plant and the metrics.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cstdint>
 
+#include "vtolkit/sim/actuators.hpp"
 #include "vtolkit/sim/concepts.hpp"
+#include "vtolkit/sim/sensors.hpp"
 #include "vtolkit/sim/plants.hpp"
 
 namespace vtolkit {
@@ -33,11 +39,17 @@ struct ClosedLoop {
   static constexpr int memory_offset = plant_size;
   static constexpr int cost_offset = plant_size + memory_size;
   static constexpr int cost_size = P::cost_size;
-  static constexpr int size = cost_offset + cost_size;
+  using Input = typename P::Input;
+  using Channels = ActuatorChannels<Input>;
+  static constexpr int actuator_offset = cost_offset + cost_size;
+  static constexpr int actuator_size = Channels::size;
+  static constexpr int size = actuator_offset + actuator_size;
   using State = std::array<S, size>;
 
   P plant;
   C controller;
+  Actuators<actuator_size> actuators{};  ///< limits and lag between command and plant (default: off)
+  SensorNoise sensors{};                 ///< what the controller sees in sampled-data mode (default: the state)
 
   static typename P::State plant_state(const State& x) noexcept { return P::read_state(x.data()); }
   static Memory memory(const State& x) noexcept { return Memory::read(x.begin() + memory_offset); }
@@ -47,7 +59,16 @@ struct ClosedLoop {
   State initial_state(const typename P::State& s, S t0 = 0) const noexcept {
     State x{};
     P::write_state(s, x.data());
-    controller.initial_memory(t0, plant.kinematics(s)).write(x.begin() + memory_offset);
+    const Kinematics k = plant.kinematics(s);
+    const Memory m = controller.initial_memory(t0, k);
+    m.write(x.begin() + memory_offset);
+    if (actuators.lagged()) {  // the actuators start at the first (saturated) command
+      const Output out = controller.compute(t0, k, m);
+      if (out.finite()) {
+        const auto a = actuators.saturate(Channels::to_array(out.plant_input()));
+        std::copy(a.begin(), a.end(), x.begin() + actuator_offset);
+      }
+    }
     return x;
   }
 
@@ -59,6 +80,15 @@ struct ClosedLoop {
 
   /// Controller output (with diagnostics) at time t and augmented state x.
   Output control(S t, const State& x) const noexcept { return controller.compute(t, kinematics(x), memory(x)); }
+  /// The controller output of sampled-data sample k at time t: computed from the measured state
+  /// (sensors.hpp; the true state when the sensors are off), the memory the controller's own.
+  Output sampled_control(std::uint64_t k, S t, const State& x) const noexcept {
+    if constexpr (requires(const typename P::State& s) { sensors.measured(s, k); }) {
+      if (sensors.enabled())
+        return controller.compute(t, plant.kinematics(sensors.measured(plant_state(x), k)), memory(x));
+    }
+    return control(t, x);
+  }
   /// The same at t = 0, for time-invariant controllers (every PVTOL controller).
   Output control(const State& x) const noexcept { return control(S(0), x); }
 
@@ -76,19 +106,48 @@ struct ClosedLoop {
     Output out;
     if constexpr (requires { controller.compute_inputs(t, k, m); }) out = controller.compute_inputs(t, k, m);
     else out = controller.compute(t, k, m);
-    const typename P::Input u = out.plant_input();
+    const Input command = out.plant_input();
+    const Input u = applied_input(x, command);
     plant.rates(k, u, dx.data());
     plant.cost_rates(k, u, reference(t), dx.data() + cost_offset);
     out.memory_rate.write(dx.begin() + memory_offset);
+    actuator_rates(x, command, dx);
+  }
+
+  /// The plant's input at augmented state x for `command`: the command itself without actuator
+  /// limits or lag, its saturation with limits only, the actuator states with the lag.
+  Input applied_input(const State& x, const Input& command) const noexcept {
+    if constexpr (actuator_size == 0) return command;
+    else {
+      if (!actuators.enabled()) return command;
+      if (actuators.lagged()) return Channels::from_array(command, x.data() + actuator_offset);
+      return Channels::from_array(command, actuators.saturate(Channels::to_array(command)).data());
+    }
+  }
+  /// Whether `command` lies outside the actuator limits (the time-at-saturation metric).
+  bool saturated(const Input& command) const noexcept {
+    if constexpr (actuator_size == 0) return false;
+    else return actuators.saturated(Channels::to_array(command));
+  }
+  /// The actuator states' rates (zero without the lag: the states stay constant).
+  void actuator_rates(const State& x, const Input& command, State& dx) const noexcept {
+    if constexpr (actuator_size > 0) {
+      if (actuators.lagged())
+        actuators.rates(x.data() + actuator_offset, Channels::to_array(command), dx.data() + actuator_offset);
+      else
+        for (int i = 0; i < actuator_size; ++i) dx[actuator_offset + i] = S(0);
+    }
   }
 
   /// Right-hand side with the inputs of `held` held and the memory frozen (sampled-data mode).
   void held_derivative(S t, const State& x, State& dx, const Output& held) const noexcept {
     const Kinematics k = kinematics(x);
-    const typename P::Input u = held.plant_input();
+    const Input command = held.plant_input();
+    const Input u = applied_input(x, command);
     plant.rates(k, u, dx.data());
     plant.cost_rates(k, u, reference(t), dx.data() + cost_offset);
     for (int i = 0; i < memory_size; ++i) dx[memory_offset + i] = S(0);
+    actuator_rates(x, command, dx);
   }
 
   /// The memory after one controller sample of length dt (the controller's rule, else Euler).
@@ -113,7 +172,10 @@ struct ClosedLoop {
 
   /// What the sampled metrics read at augmented state x and time t with output `out` applied.
   PlantSample sample(S t, const State& x, const Output& out) const noexcept {
-    return plant.sample(kinematics(x), out.plant_input(), reference(t));
+    const Input command = out.plant_input();
+    PlantSample p = plant.sample(kinematics(x), applied_input(x, command), reference(t));
+    p.saturated = saturated(command);
+    return p;
   }
 };
 

@@ -29,6 +29,10 @@ struct RunMetrics {
   double peak_abs_u2 = 0;     ///< max |u2| (PlantSample::u2)
   double final_angle = 0;     ///< PVTOL roll / rigid-body tilt at the end [rad]
   double turns = 0;           ///< (angle_end - angle_0) / 2 pi (PVTOL: net roll rotation in turns)
+  double peak_thrust = 0;     ///< max PlantSample::thrust (rigid body: Tz [N])
+  double peak_torque = 0;     ///< max PlantSample::torque (rigid body: |tau| [N m])
+  double time_saturated = 0;  ///< output-sample intervals whose left sample's command was outside the
+                              ///< actuator limits, summed [s] (resolution: one sample period)
   std::optional<double> settle_time;  ///< time the control-point error last fell below the
                                       ///< tolerance, interpolated between samples (none: not settled)
   double settle_tolerance = 0.05;
@@ -46,6 +50,8 @@ class MetricsAccumulator {
     m_.peak_u1 = std::max(m_.peak_u1, p.u1);
     m_.min_u1 = std::min(m_.min_u1, p.u1);
     m_.peak_abs_u2 = std::max(m_.peak_abs_u2, std::abs(p.u2));
+    m_.peak_thrust = std::max(m_.peak_thrust, p.thrust);
+    m_.peak_torque = std::max(m_.peak_torque, p.torque);
   }
   /// A sample on the output grid (in time order).
   void sample(double t, const PlantSample& p) noexcept {
@@ -58,6 +64,8 @@ class MetricsAccumulator {
     const double tol = m_.settle_tolerance, mu = p.mu;
     if (!first_sample_ && prev_mu_ >= tol && mu < tol)  // entering: interpolate the crossing
       last_outside_ = prev_t_ + (t - prev_t_) * (prev_mu_ - tol) / (prev_mu_ - mu);
+    if (!first_sample_ && prev_saturated_) m_.time_saturated += t - prev_t_;
+    prev_saturated_ = p.saturated;
     if (mu >= tol) {
       any_outside_ = true;
       last_outside_ = t;
@@ -83,7 +91,7 @@ class MetricsAccumulator {
  private:
   RunMetrics m_;
   bool first_ = true, any_outside_ = false;
-  bool first_sample_ = true;
+  bool first_sample_ = true, prev_saturated_ = false;
   double angle0_ = 0, last_outside_ = 0, prev_t_ = 0, prev_mu_ = 0;
 };
 

@@ -36,6 +36,9 @@ struct PlantSample {
   double u1 = 0;        ///< primary thrust per unit mass [m/s^2] (PVTOL: u1)
   double u2 = 0;        ///< PVTOL: u2 [rad/s^2]; rigid body: |(tau_x, tau_y)|/Ixx [rad/s^2]
   double angle = 0;     ///< PVTOL: roll theta [rad]; rigid body: tilt of the thrust axis from Ez [rad]
+  double thrust = 0;    ///< PVTOL: u1 [m/s^2]; rigid body: Tz [N]
+  double torque = 0;    ///< PVTOL: |u2| [rad/s^2]; rigid body: |tau| [N m]
+  bool saturated = false;  ///< the command lies outside the actuator limits (closed_loop.hpp)
 };
 
 /// The PVTOL (2.24) with input coupling epsilon: Pvtol, or a model with its interface
@@ -84,7 +87,8 @@ struct PvtolPlantOf : Dynamics {
     using std::sqrt;
     const ControlPointState<S> p = control_point(k);
     const S ex = k.cg.x - r.x, evx = k.cg.vx - r.vx, ey = k.cg.y - r.y, evy = k.cg.vy - r.vy;
-    return {mu_norm(p, r), sqrt(ex * ex + evx * evx + ey * ey + evy * evy), u.u1, u.u2, p.theta};
+    using std::abs;
+    return {mu_norm(p, r), sqrt(ex * ex + evx * evx + ey * ey + evy * evy), u.u1, u.u2, p.theta, u.u1, abs(u.u2)};
   }
 };
 
@@ -136,7 +140,7 @@ struct RigidBodyPlant : Dynamics {
     const Vec3<S> e = k.state.position - r.p, e_dot = k.state.velocity - r.v;
     return {mu_norm(k, r), sqrt(e.squaredNorm() + e_dot.squaredNorm()), u.thrust / p.mass,
             std::hypot(u.torque.x(), u.torque.y()) / p.inertia.x(),
-            std::acos(std::clamp(k.R(2, 2), -1.0, 1.0))};
+            std::acos(std::clamp(k.R(2, 2), -1.0, 1.0)), u.thrust, sqrt(u.torque.squaredNorm())};
   }
 };
 

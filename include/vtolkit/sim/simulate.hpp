@@ -59,6 +59,8 @@ struct SimulationOptions {
   double max_step = 0.0;         ///< dopri5 step bound [s]; 0 = unbounded
   double fixed_step = 1e-3;      ///< rk4 step [s]
   double control_rate = 0.0;     ///< [Hz]; 0 = continuous control
+  double control_delay = 0.0;    ///< [s] sampled-data: the command of sample t_k acts from t_k + delay
+                                 ///< (0 <= delay < 1/control_rate; the first command acts from t = 0)
   std::size_t max_steps = 10'000'000;
   bool locate_events = true;     ///< dopri5: locate switches of the control law as events
   std::size_t max_events = 100'000;  ///< beyond this, switches are left to step-size control
@@ -322,10 +324,11 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
     return rep;
   }
 
-  // sampled-data control: zero-order hold between controller updates
+  // sampled-data control: zero-order hold between controller updates; with a computation delay
+  // the previous command stays in force over [t_k, t_k + delay)
   const double dt_c = 1.0 / o.control_rate;
   std::size_t k = 0;
-  Output held{};
+  Output held{}, in_force{};
   auto check = [&](double t, const State& xc, SimulationReport& r) {
     if (!detail::state_ok(xc, o.divergence_threshold)) {
       r.status = RunStatus::diverged;
@@ -334,18 +337,20 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
     }
     return true;
   };
-  auto sample = [&](double t, const State& xs) { on_sample(t, xs, held); };
-  auto step = [&](double t, const State& xs) { on_step(t, xs, held); };
+  auto sample = [&](double t, const State& xs) { on_sample(t, xs, in_force); };
+  auto step = [&](double t, const State& xs) { on_step(t, xs, in_force); };
   bool first = true;
   while (true) {
     const double tk = std::min(static_cast<double>(k) * dt_c, o.duration);
-    held = loop.control(tk, x);
+    if constexpr (requires { loop.sampled_control(k, tk, x); }) held = loop.sampled_control(k, tk, x);
+    else held = loop.control(tk, x);
     if (held.singular || !held.finite()) {
       rep.status = held.singular ? RunStatus::singular : RunStatus::diverged;
       rep.t_end = tk;
       return rep;
     }
     if (first) {
+      in_force = held;
       sample(0.0, x);
       clock.k = 1;
       first = false;
@@ -355,8 +360,15 @@ SimulationReport simulate(const Loop& loop, typename Loop::State& x, const Simul
     const auto mem = loop.advanced_memory(Loop::memory(x), held, dt_c);
     mem.write(x.begin() + Loop::memory_offset);
     const double tk1 = std::min(static_cast<double>(k + 1) * dt_c, o.duration);
-    detail::HeldSystem<Loop> sys{&loop, &rep.rhs_evaluations, &held};
-    if (!detail::integrate_segment(sys, x, tk, tk1, o, clock, sample, step, check, rep)) return rep;
+    double t_apply = tk;
+    if (o.control_delay > 0 && tk + o.control_delay < tk1) {  // the previous command until t_k + delay
+      t_apply = tk + o.control_delay;
+      detail::HeldSystem<Loop> before{&loop, &rep.rhs_evaluations, &in_force};
+      if (!detail::integrate_segment(before, x, tk, t_apply, o, clock, sample, step, check, rep)) return rep;
+    }
+    in_force = held;
+    detail::HeldSystem<Loop> sys{&loop, &rep.rhs_evaluations, &in_force};
+    if (!detail::integrate_segment(sys, x, t_apply, tk1, o, clock, sample, step, check, rep)) return rep;
     ++k;
   }
   rep.t_end = o.duration;
