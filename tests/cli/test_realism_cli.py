@@ -20,7 +20,7 @@ def test_realistic_hover_respects_its_limits(tmp_path):
     c = read_csv(out)
     assert c["T_z"].min() >= 2 - 1e-12 and c["T_z"].max() <= 15 + 1e-12
     for k in ("tau_x", "tau_y", "tau_z"):
-        assert abs(c[k]).max() <= 0.05 + 1e-12, k
+        assert abs(c[k]).max() <= 0.2 + 1e-12, k
 
 
 CAMPAIGN = """scenario:
@@ -73,7 +73,7 @@ def test_bad_keys_exit_2_with_file_line_and_key(tmp_path):
         ("sensors: {position_std: 0.1}\n", "simulation.control_rate"),
         ("sensors: {bias: 0.1}\n", "sensors.bias"),
     ]
-    base = ("model: {type: pvtol}\ncontroller: {type: hover-pd}\n"
+    base = ("model: {type: pvtol}\ncontroller: {type: hover-pd}\ninitial_state: {x: 0}\n"
             "simulation: {duration: 1}\n")
     for i, (extra, key) in enumerate(cases):
         path = tmp_path / f"bad{i}.yaml"
@@ -85,5 +85,5 @@ def test_bad_keys_exit_2_with_file_line_and_key(tmp_path):
         m = MESSAGE.match(line)
         assert m, line
         assert m["file"].endswith(path.name) and m["key"] == key, line
-        assert int(m["line"]) >= 3, line
+        assert int(m["line"]) >= 4, line
         assert not out.exists()

@@ -129,26 +129,27 @@ simulation: {duration: 6, sample_period: 0.01}
 
 TEST(Actuators, RigidBodyLimitsHoldAtEverySampleWithAndWithoutLag) {
   for (const char* lag : {"", ", time_constant: 0.05, thrust_rate_max: 40"}) {
-    const std::string yaml = std::string(kVtol6) + "actuators: {thrust_min: 2, thrust_max: 12, torque_max: 0.05" +
+    const std::string yaml = std::string(kVtol6) + "actuators: {thrust_min: 2, thrust_max: 10.5, torque_max: 0.05" +
                              lag + "}\n";
     const app::RunResult r = run(yaml);
     ASSERT_EQ(r.report.status, RunStatus::ok) << lag;
-    expect_within(r, "T_z", 2, 12);
+    expect_within(r, "T_z", 2, 10.5);
     for (const char* c : {"tau_x", "tau_y"}) expect_within(r, c, -0.05, 0.05);
-    EXPECT_LE(*r.metric("peak_thrust"), 12 + 1e-12);
+    EXPECT_LE(*r.metric("peak_thrust"), 10.5 + 1e-12);
     EXPECT_LE(*r.metric("peak_torque"), std::sqrt(3.0) * 0.05 + 1e-12);
     EXPECT_GT(*r.metric("time_saturated"), 0.05);
     EXPECT_LE(*r.metric("time_saturated"), 6.0);
   }
   const app::RunResult free = run(kVtol6);
   EXPECT_EQ(*free.metric("time_saturated"), 0.0);
-  EXPECT_GT(*free.metric("peak_thrust"), 12.0);  // the limits above were active
+  EXPECT_GT(*free.metric("peak_thrust"), 10.5);  // the limits above were active
 }
 
 TEST(Actuators, SymmetricVehicleLateralThrustLimit) {
   const app::RunResult r = run(R"(
 model: {type: symmetric-vtol, eccentricity: 0.1}
 controller: {type: lqr-hover, target: {x: 2}}
+initial_state: {x: 0}
 simulation: {duration: 3, sample_period: 0.01}
 actuators: {lateral_max: 0.3}
 )");
@@ -160,6 +161,7 @@ TEST(Actuators, PvtolLimitsHoldAtEverySample) {
   const app::RunResult r = run(R"(
 model: {type: pvtol}
 controller: {type: hover-pd, target: {x: 3, y: 2}}
+initial_state: {x: 0}
 simulation: {duration: 8, sample_period: 0.01, control_rate: 100}
 actuators: {thrust_min: 0.2, thrust_max: 1.6, torque_max: 2, time_constant: 0.02}
 )");

@@ -101,6 +101,7 @@ TEST(Sensors, SampledRunsSeeTheNoiseAndStayReplayable) {
   const char* yaml = R"(
 model: {type: pvtol}
 controller: {type: hover-pd, target: {x: 1}}
+initial_state: {x: 0}
 simulation: {duration: 4, sample_period: 0.05, control_rate: 50, control_delay: 0.005}
 sensors: {position_std: 0.05, attitude_std: 0.01, seed: 11}
 )";
@@ -120,7 +121,7 @@ sensors: {position_std: 0.05, attitude_std: 0.01, seed: 11}
 TEST(Sensors, BadKeysNameTheKey) {
   auto key_of = [](const std::string& yaml) -> std::string {
     try {
-      app::load_scenario_text("model: {type: pvtol}\ncontroller: {type: hover-pd}\n" + yaml, "<t>");
+      app::load_scenario_text("model: {type: pvtol}\ncontroller: {type: hover-pd}\ninitial_state: {x: 0}\n" + yaml, "<t>");
     } catch (const app::ConfigError& e) {
       return e.key();
     }
