@@ -210,8 +210,8 @@ std::vector<ComponentSpec> build() {
                "Actuator limits and first-order lag between the controller's command and the plant's "
                "input, for every controller (optional section; absent keys are off). Units are the plant's "
                "input units: pvtol u1 [m/s^2], u2 [rad/s^2]; vtol6 Tz [N], tau [N m]; symmetric-vtol "
-               "Tz, Tx, Ty [N], tau_z [N m].",
-               "docs/realism.md#actuators",
+               "Tz, Tx, Ty [N], tau_z [N m]. See docs/realism.md#actuators.",
+               "",
                {num("thrust_min", "-inf", "m/s^2 | N", "lower limit of the primary thrust (u1 or Tz)"),
                 num("thrust_max", "inf", "m/s^2 | N", "upper limit of the primary thrust (u1 or Tz)"),
                 num("torque_max", "inf", "rad/s^2 | N m",
@@ -226,8 +226,8 @@ std::vector<ComponentSpec> build() {
                "Sensor noise and bias of the sampled-data mode (needs simulation.control_rate > 0): the "
                "controller sees the state plus std * N(0, 1) + bias on every component, drawn per controller "
                "sample from the Random123 stream keyed by (seed, run, sample); a campaign keys it by its seed "
-               "and the run index. 6DOF attitude: a small body-frame rotation of that size.",
-               "docs/realism.md#sensors",
+               "and the run index. 6DOF attitude: a small body-frame rotation of that size. See docs/realism.md#sensors.",
+               "",
                {nonnegative("position_std", "0", "m", "position noise std"),
                 nonnegative("velocity_std", "0", "m/s", "velocity noise std"),
                 nonnegative("attitude_std", "0", "rad", "attitude noise std (pvtol: theta; 6DOF: per body axis)"),
