@@ -108,7 +108,7 @@ ReproduceResult reproduce_chapter7(const ReproduceOptions& o) {
   s << line;
   for (const auto& v : spec.controllers) {
     if (v.label == kBase) continue;
-    for (const double k : {5.0, 50.0, NAN}) {
+    for (const double k : {5.0, 50.0, double(NAN)}) {
       std::size_t w[3] = {0, 0, 0}, n = 0;
       for (const auto& [cell, runs] : cells) {
         if (!(cell.first > 0) || (std::isfinite(k) && cell.second != k)) continue;

@@ -1,5 +1,6 @@
 """`vtolkit reproduce recovery` in small (--runs 6 of each benchmark): the printed table is
-recomputed here from each campaign's runs.csv (recovered = status ok and recovery_time <= 20 s;
+recomputed here from each campaign's runs.csv, with ideal actuators and under the realistic
+conditions (recovered = status ok and recovery_time <= 20 s;
 the Wilson 95% interval evaluated here by its formula; medians over the recovered / ok runs), every
 controller of the campaign files has a row, and the starts cover what the benchmark claims
 (inverted starts included, body rates up to the bound)."""
@@ -55,14 +56,18 @@ def reproduced(tmp_path_factory):
 
 
 @pytest.mark.parametrize("bench", ["symmetric_vtol_recovery", "pvtol_recovery"])
-def test_the_table_is_the_runs_csv_recomputed(reproduced, bench):
+@pytest.mark.parametrize("realistic", [False, True])
+def test_the_table_is_the_runs_csv_recomputed(reproduced, bench, realistic):
     out, stdout = reproduced
-    runs = read_runs(out / bench / "runs.csv")
+    runs = read_runs(out / (bench + ("_realistic" if realistic else "")) / "runs.csv")
     labels = list(dict.fromkeys(r["controller"] for r in runs))
     assert len(labels) >= 6
     # the benchmark's own block: from its heading to the next blank line
     heading = "symmetric ducted fan" if bench.startswith("symmetric") else "normalised PVTOL"
-    block = stdout[stdout.index(heading):].split("\n\n")[0]
+    starts = [i for i in range(len(stdout)) if stdout.startswith(heading, i)]
+    assert len(starts) == 2, "an ideal and a realistic block"
+    block = stdout[starts[1 if realistic else 0]:].split("\n\n")[0]
+    assert ("REALISTIC" in block.splitlines()[0]) == realistic
     lines = {ln.split()[0]: ln for ln in block.splitlines() if ln.split() and ln.split()[0] in labels}
     assert set(lines) == set(labels), "every controller has a row"
     for label in labels:
@@ -76,6 +81,11 @@ def test_the_table_is_the_runs_csv_recomputed(reproduced, bench):
         assert cells[2] == "[" + g3(100 * lo) + "," and cells[3] == g3(100 * hi) + "]%", (label, lines[label])
         assert cells[4] == g3(median(rec)), (label, lines[label])
         assert cells[7] == g3(median([num(r["altitude_loss"]) for r in ok])), (label, lines[label])
+        sat = median([num(r["time_saturated"]) for r in ok])
+        assert cells[12] == g3(sat), (label, lines[label])
+        assert (sat > 0) if realistic and label == "lqr-hover" else True, "LQR's demand exceeds the limits"
+        if not realistic:
+            assert sat == 0
 
 
 def test_the_starts_cover_the_sphere_and_the_rates(reproduced):

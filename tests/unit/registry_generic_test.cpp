@@ -208,7 +208,8 @@ TEST_P(EveryRegisteredController, ClosedLoopRunsFromTheStandardStartsEndInARepor
       if (v) {
         EXPECT_TRUE(std::isfinite(*v) || r.report.status != RunStatus::ok) << m.name;
       } else {
-        EXPECT_EQ(m.name, "settle_time");
+        // only the "from then on" metrics may be undefined: the run did not end inside their band
+        EXPECT_TRUE(m.name == "settle_time" || m.name == "recovery_time") << m.name;
       }
     }
     // the controller's own columns are the ones its step-by-step object names
