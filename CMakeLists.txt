@@ -40,8 +40,9 @@ endif()
 if(VTOLKIT_WERROR)
   target_compile_options(vtolkit_warnings INTERFACE -Werror)
 endif()
-# The sanitizer build (`cmake --preset sanitize`) uses clang++: its UBSan has float-cast-overflow,
-# which GCC's lacks, libFuzzer comes with it, and at -O1 -gline-tables-only it compiles this code
+# The sanitizer build (`cmake --preset sanitize`) uses clang++: its -fsanitize=undefined includes
+# float-cast-overflow (GCC has the check but not as part of undefined),
+# libFuzzer comes with it, and at -O1 -gline-tables-only it compiles this code
 # about 3.5x faster than g++ -O2 -g (CPU time of src/registry/cascade_registration.cpp: 65 s
 # against 224 s), which is most of CI's time.
 set(VTOLKIT_SANITIZERS address,undefined)

@@ -12,7 +12,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-scipy python3-matplotlib python3-pytest python3-yaml
   # firmware: Cortex-M4F cross toolchain (C++ headers for Eigen) and the QEMU it runs under (docs/firmware.md)
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
-  clang libfuzzer-14-dev  # fuzz/ (libFuzzer of Debian's clang 14)
+  clang libclang-rt-14-dev  # make test-sanitize: clang 14's ASan/UBSan and libFuzzer runtimes (fuzz/)
   # `vtolkit report` (docs/report.md): the headless browser that tests the page (tests/report)
   chromium chromium-driver python3-selenium
   # docs site (make docs: Doxygen XML -> breathe, MyST pages, Python autodoc) and the executed notebooks

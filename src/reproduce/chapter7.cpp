@@ -57,6 +57,7 @@ ReproduceResult reproduce_chapter7(const ReproduceOptions& o) {
   CampaignOptions co;
   co.output_dir = (fs::path(o.output_dir) / "robustness").string();
   co.threads = o.threads;
+  co.counters = o.counters;
   run_campaign(spec, co);
   res.files.push_back(co.output_dir + "/runs.csv");
   res.files.push_back(co.output_dir + "/summary.json");

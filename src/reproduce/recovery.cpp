@@ -140,6 +140,7 @@ ReproduceResult reproduce_recovery(const ReproduceOptions& o) {
       co.output_dir =
           (fs::path(o.output_dir) / (fs::path(b.file).stem().string() + (realistic ? "_realistic" : ""))).string();
       co.threads = o.threads;
+      co.counters = o.counters;
       run_campaign(spec, co);
       res.files.push_back(co.output_dir + "/runs.csv");
       res.files.push_back(co.output_dir + "/summary.json");

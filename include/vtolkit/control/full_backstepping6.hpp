@@ -40,7 +40,7 @@ namespace vtolkit {
 
 /// The dynamic extension's states: the control-point thrust T = T_bar [N] and its rate [N/s].
 template <class S>
-struct ThrustExtensionMemory {
+struct FullBacksteppingMemory {
   static constexpr int size = 2;
   S thrust{0};
   S thrust_rate{0};
@@ -50,10 +50,10 @@ struct ThrustExtensionMemory {
     it[1] = thrust_rate;
   }
   template <class It>
-  static ThrustExtensionMemory read(It it) noexcept {
+  static FullBacksteppingMemory read(It it) noexcept {
     return {S(it[0]), S(it[1])};
   }
-  ThrustExtensionMemory advanced(const ThrustExtensionMemory& rate, S dt) const noexcept {
+  FullBacksteppingMemory advanced(const FullBacksteppingMemory& rate, S dt) const noexcept {
     return {thrust + rate.thrust * dt, thrust_rate + rate.thrust_rate * dt};
   }
 };
@@ -80,7 +80,7 @@ struct FullBacksteppingDiagnostics {
 
 template <class S>
 struct FullBacksteppingOutput {
-  using Memory = ThrustExtensionMemory<S>;
+  using Memory = FullBacksteppingMemory<S>;
   Vtol6Input<S> input;   ///< Tz [N], tau = (l Ty, -l Tx, tau_z) [N m] (2.44)
   S Tx{0}, Ty{0};        ///< lateral thrusts [N]
   S mu_norm{0};          ///< |[lambda - lambda_r; sigma - lambda_r']|
@@ -98,7 +98,7 @@ struct FullBacksteppingOutput {
 template <class S, class Coefficient>
 struct FullBackstepping6Controller {
   using Scalar = S;
-  using Memory = ThrustExtensionMemory<S>;
+  using Memory = FullBacksteppingMemory<S>;
   using Output = FullBacksteppingOutput<S>;
 
   SymmetricVtolParams<S> vehicle;
