@@ -340,7 +340,7 @@ struct PropertyStats {
 /// accepted step: |a_d_bar - g_vec|, |delta|, |delta'|, finiteness of the state and the outputs.
 void property_run(const Scenario& sc, const std::string& label, PropertyStats& st) {
   using Loop = PvtolClosedLoop<PvtolCascade>;
-  const Loop loop{make_pvtol(sc.model), make_pvtol_cascade(sc)};
+  const Loop loop{{make_pvtol(sc.model)}, make_pvtol_cascade(sc)};
   Loop::State x = loop.initial_state(initial_cg_state(sc));
   const bool dynamic = sc.controller.text("virtual_control") == "dynamic";
   double min_d = std::numeric_limits<double>::infinity();

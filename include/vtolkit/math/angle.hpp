@@ -12,7 +12,7 @@ namespace vtolkit {
 /// The number pi in the scalar type S. `const`, not `constexpr`: S may be a non-literal class type
 /// such as Eigen::AutoDiffScalar.
 template <class S>
-inline const S kPi = S(3.14159265358979323846264338327950288L);
+inline const S kPi = S(3.141592653589793238462643383279502884);  // a double literal: AutoDiffScalar takes double
 
 /// Wrap an angle to (-pi, pi].
 template <class S>
