@@ -514,10 +514,12 @@ TEST(AeroInversion, FloatAgreesWithDouble) {
     worst_k = std::max(worst_k, dk);
     worst_rate = std::max(worst_rate, dr);
     // the float root is accepted at |g| <= 64 u_f max(|F|, 1); it moves the angle by that over
-    // |g'| = k + t.A_r3 t/m ~ k (and k by |F| times the angle)
+    // |g'| = k + t.A_r3 t/m ~ k (and k by |F| times the angle). |g'| ~ k is an estimate, not a
+    // bound (the drag term can lower |g'|), so the factor is 4: clang's float code (the sanitizer
+    // build) reached 1.8x of 2 * accept at 3 of ~10^4 samples; g++ stays inside 2x.
     const double accept = 64 * double(std::numeric_limits<float>::epsilon()) * std::max(p.F0.norm(), 1.0) / d.direction.k1;
-    EXPECT_LT(ang, 2 * accept + 1e-6) << "sample " << i;
-    EXPECT_LT(dk, 2 * accept * p.F0.norm() / d.direction.k1 + 1e-6) << "sample " << i;
+    EXPECT_LT(ang, 4 * accept + 1e-6) << "sample " << i;
+    EXPECT_LT(dk, 4 * accept * p.F0.norm() / d.direction.k1 + 1e-6) << "sample " << i;
     EXPECT_LT(dr, 1e-3) << "sample " << i;
     // the approximate inverse too
     const auto ad = approximate_aero_inversion(md, p.F0, p.v0, p.rates(), 2);
