@@ -77,7 +77,8 @@ target_link_libraries(vtolkit_sim INTERFACE vtolkit_core Boost::boost)
 
 # Compiled, non-real-time parts: scenario parsing, registry, runs, output.
 file(GLOB VTOLKIT_SOURCES CONFIGURE_DEPENDS src/*/*.cpp)
-list(FILTER VTOLKIT_SOURCES EXCLUDE REGEX "src/campaign/campaign_mpi\\.cpp$")  # only the CLI links MPI
+# only the CLI uses MPI, through the module vtolkit_mpi.so (below)
+list(FILTER VTOLKIT_SOURCES EXCLUDE REGEX "src/campaign/(campaign_mpi|mpi_session)\\.cpp$")
 add_library(vtolkit_app STATIC ${VTOLKIT_SOURCES})
 target_include_directories(vtolkit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vtolkit_app PUBLIC vtolkit_sim yaml-cpp TBB::tbb PRIVATE vtolkit_warnings ${CMAKE_DL_LIBS})
@@ -102,10 +103,28 @@ target_compile_definitions(vtolkit_app PRIVATE VTOLKIT_PYTHON_DEFAULT="${VTOLKIT
 
 add_executable(vtolkit apps/vtolkit/main.cpp apps/vtolkit/aero_command.cpp)
 target_link_libraries(vtolkit PRIVATE vtolkit_app CLI11::CLI11 vtolkit_warnings)
+# Start-up (docs/performance.md#start-up): link only the libraries a symbol is taken from, and let
+# the linker optimise the hash tables of the dynamic symbols.
+target_link_options(vtolkit PRIVATE -Wl,--as-needed -Wl,-O1)
 if(VTOLKIT_MPI)
-  target_sources(vtolkit PRIVATE src/campaign/campaign_mpi.cpp)
-  target_link_libraries(vtolkit PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(vtolkit PRIVATE VTOLKIT_HAVE_MPI=1)
+  # MPI is the module vtolkit_mpi.so, dlopen()ed only when a launcher started the process
+  # (src/campaign/campaign_mpi.hpp): a plain start maps none of Open MPI's libraries. The module
+  # takes vtolkit::app's code from the executable, which exports those symbols for it.
+  add_library(vtolkit_mpi MODULE src/campaign/campaign_mpi.cpp)
+  target_include_directories(vtolkit_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(vtolkit_mpi PRIVATE vtolkit_sim yaml-cpp TBB::tbb MPI::MPI_CXX vtolkit_warnings)
+  set_target_properties(vtolkit_mpi PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+                        VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  target_link_options(vtolkit_mpi PRIVATE -Wl,--as-needed -Wl,-O1)
+  target_sources(vtolkit PRIVATE src/campaign/mpi_session.cpp)
+  target_link_options(vtolkit PRIVATE
+    -Wl,--dynamic-list=${CMAKE_CURRENT_SOURCE_DIR}/src/campaign/mpi_module_exports.list)
+  set_property(TARGET vtolkit APPEND PROPERTY LINK_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/campaign/mpi_module_exports.list)
+  file(RELATIVE_PATH VTOLKIT_MPI_MODULE_DIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/vtolkit)
+  target_compile_definitions(vtolkit PRIVATE VTOLKIT_HAVE_MPI=1
+                             VTOLKIT_MPI_MODULE_DIR="${VTOLKIT_MPI_MODULE_DIR}")
+  add_dependencies(vtolkit vtolkit_mpi)  # the tests run the CLI target: its module comes with it
 endif()
 
 # ---- installation: find_package(vtolkit CONFIG) gives vtolkit::core and vtolkit::sim ------------
@@ -126,6 +145,9 @@ install(FILES ${PROJECT_BINARY_DIR}/vtolkitConfig.cmake ${PROJECT_BINARY_DIR}/vt
   DESTINATION ${VTOLKIT_CMAKE_DIR} COMPONENT development)
 
 install(TARGETS vtolkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+if(VTOLKIT_MPI)
+  install(TARGETS vtolkit_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vtolkit COMPONENT runtime)
+endif()
 # The data `vtolkit reproduce` reads, laid out as in this tree under share/vtolkit: scenarios, the
 # plot scripts and the pure-Python vtolkit package they import (vtolkit.plot; no compiled part).
 set(VTOLKIT_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/vtolkit)

@@ -227,7 +227,7 @@ int cmd_mc_mpi(const std::string& file, const std::vector<std::string>& sets, st
   o.resume = resume;
   o.progress = root && isatty(STDERR_FILENO) != 0;
   o.stop = &g_stop;
-  const MpiCampaignOutcome m = run_campaign_mpi(*spec, o, mpi);  // rank 0: setup errors throw
+  const MpiCampaignOutcome m = mpi.run_campaign(*spec, o);  // rank 0: setup errors throw
   restore_default_signals();
   if (!root) return m.interrupted ? kExitInterrupted : 0;
   const CampaignOutcome& r = m.outcome;
@@ -451,7 +451,12 @@ int main(int argc, char** argv) {
   // under mpirun/srun: one rank of a campaign; a plain `vtolkit mc` never initialises MPI
   std::optional<MpiSession> mpi;
   if (mc->parsed() && started_by_mpi_launcher()) {
-    mpi.emplace(argc, argv);
+    try {
+      mpi.emplace(argc, argv);  // loads vtolkit_mpi.so and Open MPI (campaign/campaign_mpi.hpp)
+    } catch (const std::exception& e) {
+      std::cerr << "vtolkit: " << e.what() << "\n";
+      return kExitBadInput;
+    }
     install_stop_handlers();  // after MPI_Init, whatever handlers it installed
   }
   // after a rank began the campaign, an error on one rank ends the job (the others would wait)

@@ -423,14 +423,7 @@ class Coordinator {
   CampaignProgress progress_;
 };
 
-}  // namespace
-
-bool started_by_mpi_launcher() {
-  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
-    if (std::getenv(v)) return true;
-  return false;
-}
-
+/// Worker threads of one rank when --threads is not given (MpiModule::run_campaign).
 unsigned default_threads_per_rank() {
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   if (const char* s = std::getenv("SLURM_CPUS_PER_TASK")) {
@@ -444,34 +437,30 @@ unsigned default_threads_per_rank() {
   return hw;
 }
 
-MpiSession::MpiSession(int& argc, char**& argv) {
+void init(int& argc, char**& argv, int& rank, int& size) {
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
 }
 
-MpiSession::~MpiSession() { MPI_Finalize(); }
+void finalize() { MPI_Finalize(); }
 
-bool MpiSession::all(bool ok) const {
+bool all(bool ok) {
   int mine = ok ? 1 : 0, every = 0;
   MPI_Allreduce(&mine, &every, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD);
   return every != 0;
 }
 
-bool MpiSession::root_value(bool value) const {
+bool root_value(bool value) {
   int v = value ? 1 : 0;
   MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
   return v != 0;
 }
 
-void MpiSession::abort(int exit_code) const {
-  MPI_Abort(MPI_COMM_WORLD, exit_code);
-  std::_Exit(exit_code);
-}
+void abort_job(int exit_code) { MPI_Abort(MPI_COMM_WORLD, exit_code); }
 
-MpiCampaignOutcome run_campaign_mpi(const CampaignSpec& c, const CampaignOptions& o,
-                                    const MpiSession& session) {
+MpiCampaignOutcome run_campaign_mpi(const CampaignSpec& c, const CampaignOptions& o, const MpiSession& session) {
   // every rank must compute the same campaign: compare each with rank 0's resolved description
   std::uint64_t n = c.fingerprint.size();
   MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
@@ -510,4 +499,21 @@ MpiCampaignOutcome run_campaign_mpi(const CampaignSpec& c, const CampaignOptions
   return out;
 }
 
+}  // namespace
+
 }  // namespace vtolkit::app
+
+extern "C" __attribute__((visibility("default"))) const vtolkit::app::MpiModule* vtolkit_mpi_module() {
+  namespace app = vtolkit::app;
+  static const app::MpiModule module = [] {
+    app::MpiModule m;
+    m.init = app::init;
+    m.finalize = app::finalize;
+    m.all = app::all;
+    m.root_value = app::root_value;
+    m.abort = app::abort_job;
+    m.run_campaign = app::run_campaign_mpi;
+    return m;
+  }();
+  return &module;
+}

@@ -45,8 +45,8 @@ def _built_with_mpi() -> bool:
     flag = os.environ.get("VTOLKIT_MPI")
     if flag is not None:
         return flag.upper() in ("1", "ON", "TRUE", "YES")
-    ldd = subprocess.run(["ldd", vtolkit_bin()], capture_output=True, text=True)
-    return "libmpi" in ldd.stdout
+    # the MPI part is the module next to the executable (src/campaign/campaign_mpi.hpp)
+    return (Path(vtolkit_bin()).resolve().parent / "vtolkit_mpi.so").is_file()
 
 
 pytestmark = [
