@@ -118,7 +118,7 @@ struct CascadeController {
     return evaluate<false>(to_control_point(k.cg, epsilon, k.c, k.s), mem, k.c, k.s);
   }
   std::array<S, 3> switching(S /*t*/, const PvtolKinematics<S>& k, const Memory& mem) const noexcept {
-    return switching(to_control_point(k.cg, epsilon, k.c, k.s), mem);
+    return switching(to_control_point(k.cg, epsilon, k.c, k.s), mem, k.c, k.s);
   }
   /// Sampled-data rule: the k2 branch snaps to the k2 just used (section 3.3.2's "immediate past
   /// value"), the virtual control's memory moves by Euler.
@@ -208,10 +208,15 @@ struct CascadeController {
                                         const Memory& mem) const noexcept {
     using std::cos;
     using std::sin;
+    return switching(p, mem, S(cos(p.theta)), S(sin(p.theta)));
+  }
+  /// The same with c = cos(theta), s = sin(theta) supplied by a caller that already has them (the
+  /// closed loop's kinematics: one sincos fewer per accepted step).
+  std::array<S, switch_count> switching(const ControlPointState<S>& p, const Memory& mem, S c,
+                                        S s) const noexcept {
     std::array<S, switch_count> out{S(1), S(1), S(1)};
     const Vec2<S> lambda(p.lambda_x, p.lambda_y), sigma(p.sigma_x, p.sigma_y);
     const Vec2<S> g_vec(S(0), -gravity);
-    const S c = cos(p.theta), s = sin(p.theta);
     const auto& vm = mem.virtual_control;
     const Vec2<S> a_d = virtual_control.value(lambda, sigma, vm);
     const Vec2<S> F = a_d - g_vec;
