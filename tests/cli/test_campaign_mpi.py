@@ -182,3 +182,20 @@ def test_bad_input_under_mpirun_is_reported_once_and_writes_nothing(reference, t
     assert r.returncode == 2, r.stderr
     assert r.stderr.count("holds a different campaign") == 1, r.stderr
     assert (out / "runs.csv").read_bytes() == before
+
+
+def test_a_plain_start_maps_no_open_mpi_library_and_a_missing_module_is_reported(tmp_path, reference):
+    """Open MPI is the module vtolkit_mpi.so, loaded only under a launcher (campaign_mpi.hpp): the
+    executable does not link libmpi; a copy of the executable without its module, started as if by
+    a launcher (OMPI_COMM_WORLD_RANK set), exits 2 naming the module and writes nothing."""
+    ldd = subprocess.run(["ldd", vtolkit_bin()], capture_output=True, text=True)
+    assert ldd.returncode == 0 and "libmpi" not in ldd.stdout, ldd.stdout
+    campaign, _ = reference
+    lonely = tmp_path / "bin" / "vtolkit"
+    lonely.parent.mkdir()
+    shutil.copy(vtolkit_bin(), lonely)
+    r = subprocess.run([lonely, "mc", campaign, "--output-dir", tmp_path / "out"], capture_output=True,
+                       text=True, env={**os.environ, "OMPI_COMM_WORLD_RANK": "0"}, timeout=60)
+    assert r.returncode == 2, r.stderr
+    assert "vtolkit_mpi.so" in r.stderr and "missing" in r.stderr, r.stderr
+    assert not (tmp_path / "out").exists()
