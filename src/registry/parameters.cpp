@@ -95,9 +95,9 @@ std::vector<ComponentSpec> build() {
                 positive("mass", "1.0", "kg",
                          "vehicle mass m: with model.aero only (the drag enters as A/m; the inputs are per "
                          "unit mass)")}});
-  // model.aero on the plane (docs/chapter6.md section 11): x horizontal, y up, so no wind.z
+  // model.aero on the plane (docs/chapter6.md section 11): x horizontal, y up, so no wind.z, gust.z
   for (const ParamSpec& p : aero_param_specs())
-    if (p.key != "aero.wind.z") v.back().params.push_back(p);
+    if (p.key != "aero.wind.z" && p.key != "aero.gust.z") v.back().params.push_back(p);
   v.push_back({"model", "vtol6",
                "General 6DOF VTOL rigid body: primary thrust Tz along the body z axis, control torque "
                "tau, body force E tau of a lateral force acting a distance l below the CG. State: "

@@ -234,6 +234,7 @@ PvtolAppPlant make_pvtol_plant(const Scenario& s) {
   p.params = make_pvtol(s.model).params;
   configure_aero(p, s.model.aero.get());
   p.mass = s.model.mass;
+  if (p.aero_enabled) p.wind_field.gust = scenario_gust(*s.model.aero, true);
   return p;
 }
 
@@ -242,6 +243,7 @@ RigidBodyAppPlant make_rigid_body_plant(const Scenario& s) {
   p.params = make_vtol6_params(s.model);
   configure_aero(p, s.model.aero.get());
   p.control_point_offset = control_point_offset(s.model);
+  if (p.aero_enabled) p.wind_field.gust = scenario_gust(*s.model.aero, false);
   return p;
 }
 
@@ -282,10 +284,33 @@ SensorNoise scenario_sensors(const Scenario& s, const NoiseSource* source) {
   return n;
 }
 
+void configure_turbulence(PvtolAppPlant& plant, const Scenario& s, std::vector<double>& buffer) {
+  if (plant.aero_enabled)
+    plant.wind_field.turbulence = scenario_turbulence(*s.model.aero, true, s.simulation.options.duration,
+                                                      s.sensors.seed, s.sensors.run, buffer);
+}
+void configure_turbulence(RigidBodyAppPlant& plant, const Scenario& s, std::vector<double>& buffer) {
+  if (plant.aero_enabled)
+    plant.wind_field.turbulence = scenario_turbulence(*s.model.aero, false, s.simulation.options.duration,
+                                                      s.sensors.seed, s.sensors.run, buffer);
+}
+
+namespace {
+/// Whether the scenario's plant feels a time-varying wind (then the rows carry the wind).
+bool time_varying_wind(const Scenario& s) {
+  return s.model.aero && s.model.aero->enabled() && (s.model.aero->gust.enabled() || s.model.aero->turbulence.enabled());
+}
+}  // namespace
+
 std::vector<std::string> plant_columns(const Scenario& s) {
   std::vector<std::string> c = plant_entry(s.model.type).state_columns;
   if (s.model.aero && s.model.aero->enabled())
     for (const auto& a : is_rigid_body_model(s.model.type) ? aero_columns() : planar_aero_columns()) c.push_back(a);
+  if (time_varying_wind(s)) {  // the whole wind the plant feels, constant part included
+    c.push_back("wind_x");
+    c.push_back("wind_y");
+    if (is_rigid_body_model(s.model.type)) c.push_back("wind_z");
+  }
   return c;
 }
 
@@ -298,8 +323,14 @@ void append_plant_row(std::vector<double>& data, const PvtolAppPlant& plant, dou
                         cg.vx, cg.y,       cg.vy,     u.u1,       u.u2,      q.mu,    q.error_cg};
   data.insert(data.end(), std::begin(row), std::end(row));
   if (plant.aero_enabled) {
-    const auto a = planar_aero_row(plant, k);
+    const Vec3<double> w = plant.wind_field.velocity(t);
+    const Vec2<double> gust(w.x(), w.z());
+    const auto a = planar_aero_row(plant, k, gust);
     data.insert(data.end(), a.begin(), a.end());
+    if (plant.wind_field.active()) {
+      data.push_back(plant.wind.x() + gust.x());
+      data.push_back(plant.wind.y() + gust.y());
+    }
   }
 }
 
@@ -326,8 +357,11 @@ void append_plant_row(std::vector<double>& data, const RigidBodyAppPlant& plant,
                         smp.angle, r.p.x(), r.p.y(), r.p.z(), smp.mu, smp.error_cg};
   data.insert(data.end(), std::begin(row), std::end(row));
   if (plant.aero_enabled) {
-    const auto a = aero_row(plant, st, k.R);
+    const Vec3<double> gust = plant.wind_field.velocity(t);
+    const auto a = aero_row(plant, st, k.R, gust);
     data.insert(data.end(), a.begin(), a.end());
+    if (plant.wind_field.active())
+      for (int i = 0; i < 3; ++i) data.push_back(plant.wind[i] + gust[i]);
   }
 }
 

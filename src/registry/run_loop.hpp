@@ -24,6 +24,11 @@ using RigidBodyAppPlant = RigidBodyPlant<AppAeroVtol6>;
 PvtolAppPlant make_pvtol_plant(const Scenario& s);
 RigidBodyAppPlant make_rigid_body_plant(const Scenario& s);
 
+/// The run's turbulence (model.aero.turbulence, docs/wind.md#dryden) into the plant's wind field:
+/// the record is written into `buffer`, which must outlive the plant's use of it.
+void configure_turbulence(PvtolAppPlant& plant, const Scenario& s, std::vector<double>& buffer);
+void configure_turbulence(RigidBodyAppPlant& plant, const Scenario& s, std::vector<double>& buffer);
+
 /// The plant's columns of a run of this scenario (state, inputs, reference, errors[, drag]).
 std::vector<std::string> plant_columns(const Scenario& s);
 
@@ -70,6 +75,8 @@ RunResult run_closed_loop(const Scenario& s, const Controller& controller, bool 
   using Loop = ClosedLoop<Plant, Controller>;
   Loop loop{scenario_plant(s, static_cast<const Plant*>(nullptr)), controller};
   loop.actuators = scenario_actuators(s, static_cast<const Plant*>(nullptr));
+  std::vector<double> turbulence;  // the run's turbulence record, read by the plant's wind field
+  configure_turbulence(loop.plant, s, turbulence);
   const PhiloxSensorNoise noise{s.sensors.seed, s.sensors.run};
   loop.sensors = scenario_sensors(s, &noise);
   typename Loop::State x = loop.initial_state(scenario_state(s, static_cast<const Plant*>(nullptr)));

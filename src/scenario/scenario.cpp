@@ -686,6 +686,15 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
       P.fail(period_given ? v.at("sample_period") : v.at("duration"),
              period_given ? "simulation.sample_period" : "simulation.duration", m.str());
     }
+    // the run holds its turbulence record in memory (docs/wind.md#dryden): it is bounded too
+    if (sc.model.aero && sc.model.aero->turbulence.enabled() &&
+        o.duration * sc.model.aero->turbulence.sample_rate > kMaxTurbulenceSamples) {
+      std::ostringstream m;
+      m << "duration " << o.duration << " s at model.aero.turbulence.sample_rate "
+        << sc.model.aero->turbulence.sample_rate << " Hz gives more than " << kMaxTurbulenceSamples
+        << " turbulence samples (lower the sample rate or shorten simulation.duration)";
+      P.fail(v.at("duration"), "simulation.duration", m.str());
+    }
   }
   if (root["actuators"].IsDefined()) {  // optional: actuator limits and lag (docs/realism.md)
     YAML::Node n = root["actuators"];

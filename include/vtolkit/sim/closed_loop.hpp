@@ -108,10 +108,16 @@ struct ClosedLoop {
     else out = controller.compute(t, k, m);
     const Input command = out.plant_input();
     const Input u = applied_input(x, command);
-    plant.rates(k, u, dx.data());
+    plant_rates(t, k, u, dx);
     plant.cost_rates(k, u, reference(t), dx.data() + cost_offset);
     out.memory_rate.write(dx.begin() + memory_offset);
     actuator_rates(x, command, dx);
+  }
+
+  /// The plant's rates at time t (a plant with a time-varying wind, plants.hpp; else time-invariant).
+  void plant_rates(S t, const Kinematics& k, const Input& u, State& dx) const noexcept {
+    if constexpr (requires { plant.rates(t, k, u, dx.data()); }) plant.rates(t, k, u, dx.data());
+    else plant.rates(k, u, dx.data());
   }
 
   /// The plant's input at augmented state x for `command`: the command itself without actuator
@@ -144,7 +150,7 @@ struct ClosedLoop {
     const Kinematics k = kinematics(x);
     const Input command = held.plant_input();
     const Input u = applied_input(x, command);
-    plant.rates(k, u, dx.data());
+    plant_rates(t, k, u, dx);
     plant.cost_rates(k, u, reference(t), dx.data() + cost_offset);
     for (int i = 0; i < memory_size; ++i) dx[memory_offset + i] = S(0);
     actuator_rates(x, command, dx);

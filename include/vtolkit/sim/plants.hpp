@@ -22,10 +22,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vtolkit/math/vec2.hpp"
 #include "vtolkit/models/control_point.hpp"
 #include "vtolkit/models/pvtol.hpp"
 #include "vtolkit/models/symmetric_vtol.hpp"
 #include "vtolkit/models/vtol6.hpp"
+#include "vtolkit/sim/wind.hpp"
 
 namespace vtolkit {
 
@@ -64,9 +66,24 @@ struct PvtolPlantOf : Dynamics {
   }
   Kinematics kinematics(const State& x) const noexcept { return pvtol_kinematics(x); }
 
+  /// The time-varying wind (docs/wind.md) in space coordinates, the plane's (x, y) = space's (x, z);
+  /// felt by a Dynamics with drag (aero::AeroPvtol), off by default.
+  WindField<S> wind_field{};
+
   void rates(const Kinematics& k, const Input& u, double* dx) const noexcept {
     const State d = this->derivative(k.cg, u, k.c, k.s);  // (2.24)
     write_state(d, dx);
+  }
+  /// The rates at time t: in the wind field when it is on (else exactly rates(k, u, dx)).
+  void rates(S t, const Kinematics& k, const Input& u, double* dx) const noexcept {
+    if constexpr (requires(const Vec2<S>& g) { this->derivative(k.cg, u, k.c, k.s, g); }) {
+      if (wind_field.active()) {
+        const Vec3<S> w = wind_field.velocity(t);
+        write_state(this->derivative(k.cg, u, k.c, k.s, Vec2<S>(w.x(), w.z())), dx);  // (2.24), (2.49)
+        return;
+      }
+    }
+    rates(k, u, dx);
   }
 
   /// Control-point state of the true plant (the model's epsilon), (2.25) corrected.
@@ -119,8 +136,22 @@ struct RigidBodyPlant : Dynamics {
   static void write_state(const State& x, double* it) noexcept { x.write(it); }
   Kinematics kinematics(const State& x) const noexcept { return rigid_body_kinematics(x); }
 
+  /// The time-varying wind (docs/wind.md), inertial frame; felt by a Dynamics with drag
+  /// (aero::AeroVtol6), off by default.
+  WindField<S> wind_field{};
+
   void rates(const Kinematics& k, const Input& u, double* dx) const noexcept {
     this->derivative(k.state, u, k.R).write(dx);  // (2.30)
+  }
+  /// The rates at time t: in the wind field when it is on (else exactly rates(k, u, dx)).
+  void rates(S t, const Kinematics& k, const Input& u, double* dx) const noexcept {
+    if constexpr (requires(const Vec3<S>& g) { this->derivative(k.state, u, k.R, g); }) {
+      if (wind_field.active()) {
+        this->derivative(k.state, u, k.R, wind_field.velocity(t)).write(dx);  // (2.30), (2.49)
+        return;
+      }
+    }
+    rates(k, u, dx);
   }
 
   S mu_norm(const Kinematics& k, const Reference& r) const noexcept {
