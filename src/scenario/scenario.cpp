@@ -236,6 +236,15 @@ void set_cn_error(Scenario& s, double aero::CoefficientError<double>::*field, do
   s.model.aero = std::move(a);
 }
 
+/// One number of model.aero's gust or turbulence (docs/wind.md), as set_wind.
+template <class Assign>
+void set_aero(Scenario& s, Assign assign) {
+  if (!s.model.aero) return;
+  auto a = std::make_shared<AeroModelConfig>(*s.model.aero);
+  assign(*a);
+  s.model.aero = std::move(a);
+}
+
 const std::vector<NumericKey>& numeric_keys() {
   using RbState = RigidBodyInitialState;
   struct Rb {
@@ -351,6 +360,19 @@ const std::vector<NumericKey>& numeric_keys() {
        [](Scenario& s, double v) { set_cn_error(s, &aero::CoefficientError<double>::k_alpha, v); }},
       {"model.aero.cn_error.re_ref",
        [](Scenario& s, double v) { set_cn_error(s, &aero::CoefficientError<double>::re_ref, v); }},
+      // the gust and the turbulence of model.aero (docs/wind.md)
+      {"model.aero.gust.x", [](Scenario& s, double v) { set_aero(s, [v](AeroModelConfig& a) { a.gust.amplitude[0] = v; }); }},
+      {"model.aero.gust.y", [](Scenario& s, double v) { set_aero(s, [v](AeroModelConfig& a) { a.gust.amplitude[1] = v; }); }},
+      {"model.aero.gust.z", [](Scenario& s, double v) { set_aero(s, [v](AeroModelConfig& a) { a.gust.amplitude[2] = v; }); }},
+      {"model.aero.gust.start", [](Scenario& s, double v) { set_aero(s, [v](AeroModelConfig& a) { a.gust.start = v; }); }},
+      {"model.aero.gust.rise_time",
+       [](Scenario& s, double v) { set_aero(s, [v](AeroModelConfig& a) { a.gust.rise_time = v; }); }},
+      {"model.aero.turbulence.w20",
+       [](Scenario& s, double v) { set_aero(s, [v](AeroModelConfig& a) { a.turbulence.w20 = v; }); }},
+      {"model.aero.turbulence.altitude",
+       [](Scenario& s, double v) { set_aero(s, [v](AeroModelConfig& a) { a.turbulence.altitude = v; }); }},
+      {"model.aero.turbulence.speed",
+       [](Scenario& s, double v) { set_aero(s, [v](AeroModelConfig& a) { a.turbulence.speed = v; }); }},
   };
   return keys;
 }
@@ -845,6 +867,13 @@ std::string set_scenario_number(Scenario& s, const std::string& key, double valu
       m << "sampled value " << value << " of " << key << " gives more than " << kMaxOutputRows << " output rows";
       return m.str();
     }
+  }
+  if ((key == "simulation.duration" || key == "model.aero.turbulence.w20") && s.model.aero) {
+    const auto& t = s.model.aero->turbulence;  // the run's turbulence record is bounded (docs/wind.md#dryden)
+    const double duration = key == "simulation.duration" ? value : s.simulation.options.duration;
+    const bool on = key == "model.aero.turbulence.w20" ? value > 0 : t.enabled();
+    if (on && duration * t.sample_rate > kMaxTurbulenceSamples)
+      return "sampled value " + std::to_string(value) + " of " + key + " gives more than 2e6 turbulence samples";
   }
   if (key.rfind("sensors.", 0) == 0 && key != "sensors.seed" && value != 0 &&
       !(s.simulation.options.control_rate > 0))
