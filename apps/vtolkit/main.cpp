@@ -339,6 +339,7 @@ int cmd_list() {
       std::string def = p.required ? "(required)" : "default " + p.default_text;
       std::cout << "    " << p.key;
       for (std::size_t i = p.key.size(); i < 22; ++i) std::cout << ' ';
+      if (p.key.size() >= 22) std::cout << ' ';  // a long key (aero.turbulence.*) keeps its separator
       std::cout << def;
       for (std::size_t i = def.size(); i < 30; ++i) std::cout << ' ';
       std::cout << (p.units.empty() ? "" : "[" + p.units + "] ") << p.meaning;
