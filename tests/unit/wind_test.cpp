@@ -7,7 +7,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -114,15 +116,19 @@ TEST(Wind, DrydenRecordHasTheSpectrumsVarianceAndAutocorrelation) {
     const double tol = 5 * std::sqrt(2 * L[j] / (V * T));
     const double var = autocovariance(rec.buffer, j, 0);
     EXPECT_NEAR(var / (sigma[j] * sigma[j]), 1.0, tol) << "component " << j;
+    double worst = 0;
     for (const double lag_over_t : {0.25, 0.5, 1.0, 2.0}) {  // lags in units of L/V
       const double tau = lag_over_t * L[j] / V;
       const std::size_t m = std::size_t(std::lround(tau * 20.0));
       const double x = V * double(m) / 20.0;  // the lag actually taken, as a distance
       // the analytic autocorrelations (docs/wind.md#dryden): exp(-x/L), (1 - x/(2L)) exp(-x/L)
       const double expected = j == 0 ? std::exp(-x / L[j]) : (1 - x / (2 * L[j])) * std::exp(-x / L[j]);
-      EXPECT_NEAR(autocovariance(rec.buffer, j, m) / (sigma[j] * sigma[j]), expected, tol)
-          << "component " << j << " lag " << tau << " s";
+      const double measured = autocovariance(rec.buffer, j, m) / (sigma[j] * sigma[j]);
+      EXPECT_NEAR(measured, expected, tol) << "component " << j << " lag " << tau << " s";
+      worst = std::max(worst, std::abs(measured - expected));
     }
+    std::printf("[ measured ] %c: variance / sigma^2 %.4f, max |rho - rho_Dryden| %.4f  (tolerance %.3f)\n",
+                "uvw"[j], var / (sigma[j] * sigma[j]), worst, tol);
   }
   // the lateral correlation turns negative beyond x = 2L (the spectrum's (1 + 3 (L W)^2) numerator),
   // the longitudinal one never does: at x = 3 L, -0.025 and +0.05 of sigma^2
@@ -152,11 +158,15 @@ TEST(Wind, DrydenRecordHasTheSpectrum) {
       const double f = double(bin) * rate / double(n), omega = 2 * kPi * f;  // [Hz], [rad/s]
       double psd = 0;
       for (std::size_t s = 0; s < segments; ++s) {
-        double re = 0, im = 0;
+        double re = 0, im = 0, c = 1, sn = 0;  // e^{-i omega k/rate} by a rotation per sample
+        const double dc = std::cos(omega / rate), ds = std::sin(omega / rate);
         for (std::size_t k = 0; k < n; ++k) {
           const double v = window[k] * rec.buffer[3 * (s * n + k) + std::size_t(j)];
-          re += v * std::cos(omega * double(k) / rate);
-          im -= v * std::sin(omega * double(k) / rate);
+          re += v * c;
+          im -= v * sn;
+          const double c1 = c * dc - sn * ds;
+          sn = sn * dc + c * ds;
+          c = c1;
         }
         psd += 2 * (re * re + im * im) / (rate * wsum2);  // one-sided, per Hz
       }
@@ -168,6 +178,7 @@ TEST(Wind, DrydenRecordHasTheSpectrum) {
                                 : sigma * sigma * L / kPi * (1 + 3 * lw * lw) / ((1 + lw * lw) * (1 + lw * lw));
       const double expected = phi / V * 2 * kPi;
       EXPECT_NEAR(psd / expected, 1.0, 0.4) << "component " << j << " f " << f << " Hz";
+      std::printf("[ measured ] %c: PSD / Dryden at %.3f Hz %.3f  (tolerance 0.4)\n", "uvw"[j], f, psd / expected);
     }
   }
 }
