@@ -4,7 +4,10 @@
 //   * DragHessianChain: the same A', A'' from the full Jacobian and the 6x6 Hessians of
 //                       normal_drag_jet by the chain rule (the alternative the explicit form avoids);
 //   * Controller:       one whole evaluation of FullBackstepping6Controller (drag staged, the two
-//                       Jacobian directions, the 3x3 cofactor inverse) and, for scale, with the drag model off.
+//                       Jacobian directions, the 3x3 cofactor inverse) and, for scale, with the drag model off;
+//   * FilterController: one whole evaluation of FilterBacksteppingController (filter-backstepping,
+//                       docs/chapter7_filter.md: the drag once, at order zero), with and without the drag.
+// Each controller benchmark reports sizeof(controller) and Memory::size (numbers of state) as counters.
 // First-order cylinder model, Re from the speed; 256 random motions / states (|v| <= 15 m/s), cycled.
 //
 //   ./build/release/bench/vtolkit_bench --benchmark_filter='FullBackstepping' --benchmark_min_time=0.3
@@ -18,6 +21,7 @@
 #include "vtolkit/aero/first_order_model.hpp"
 #include "vtolkit/aero/normal_drag.hpp"
 #include "vtolkit/aero/normal_drag_time_jet.hpp"
+#include "vtolkit/control/filter_backstepping.hpp"
 #include "vtolkit/control/full_backstepping6.hpp"
 
 namespace {
@@ -113,8 +117,25 @@ FullBackstepping6Controller<double, Model> controller(bool aero_on) {
   return k;
 }
 
-void controller_bench(benchmark::State& st, bool aero_on) {
-  const auto k = controller(aero_on);
+FilterBacksteppingController<double, Model> filter_controller(bool aero_on) {
+  FilterBacksteppingController<double, Model> k;  // the robustness campaign's filter-wn80
+  k.vehicle.mass = 2.0;
+  k.vehicle.gravity = 9.81;
+  k.vehicle.Ixx = 0.05;
+  k.vehicle.Izz = 0.03;
+  k.vehicle.eccentricity = 0.2;
+  k.omega_n = 80;
+  k.aero_enabled = aero_on;
+  k.drag = aero::cylinder_drag_params<double>();
+  k.coefficient = model();
+  k.wind = Vec3<double>(4, 0, 0);
+  k.reference.kind = ReferenceKind::helix;
+  k.reference.radius = 20;
+  return k;
+}
+
+template <class Controller>
+void controller_bench(benchmark::State& st, const Controller& k, const typename Controller::Memory& mem) {
   std::array<RigidBodyKinematics<double>, kCount> states{};
   std::mt19937_64 rng(4);
   for (auto& s : states) {
@@ -127,7 +148,6 @@ void controller_bench(benchmark::State& st, bool aero_on) {
     x.body_rate = Vec3<double>(gaussian3(rng, 0.5).x(), gaussian3(rng, 0.5).y(), 0.0);
     s = rigid_body_kinematics(x);
   }
-  const typename decltype(k)::Memory mem{19.62, 0.5};
   std::size_t i = 0, singular = 0;
   for (auto _ : st) {
     const auto out = k.compute(double(i) * 1e-3, states[i & (kCount - 1)], mem);
@@ -136,10 +156,32 @@ void controller_bench(benchmark::State& st, bool aero_on) {
     benchmark::DoNotOptimize(out);
   }
   st.counters["singular_fraction"] = double(singular) / double(i);
+  st.counters["sizeof_controller"] = double(sizeof(Controller));
+  st.counters["memory_size"] = double(Controller::Memory::size);
 }
-void FullBackstepping_Controller(benchmark::State& st) { controller_bench(st, true); }
-void FullBackstepping_ControllerDragFree(benchmark::State& st) { controller_bench(st, false); }
+FullBacksteppingMemory<double> full_memory() { return {19.62, 0.5}; }
+FilterBacksteppingMemory<double> filter_memory() {
+  FilterBacksteppingMemory<double> m;
+  m.q = Vec3<double>(-10.0, 0.3, 19.62);
+  m.q_dot = Vec3<double>(0.2, -5.0, 0.1);
+  m.xi1 = Vec3<double>(0.01, -0.02, 0.005);
+  m.thrust = 21.0;
+  m.thrust_dot = 0.5;
+  return m;
+}
+void FullBackstepping_Controller(benchmark::State& st) { controller_bench(st, controller(true), full_memory()); }
+void FullBackstepping_ControllerDragFree(benchmark::State& st) {
+  controller_bench(st, controller(false), full_memory());
+}
+void FullBackstepping_FilterController(benchmark::State& st) {
+  controller_bench(st, filter_controller(true), filter_memory());
+}
+void FullBackstepping_FilterControllerDragFree(benchmark::State& st) {
+  controller_bench(st, filter_controller(false), filter_memory());
+}
 BENCHMARK(FullBackstepping_Controller);
 BENCHMARK(FullBackstepping_ControllerDragFree);
+BENCHMARK(FullBackstepping_FilterController);
+BENCHMARK(FullBackstepping_FilterControllerDragFree);
 
 }  // namespace

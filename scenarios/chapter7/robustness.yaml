@@ -9,7 +9,9 @@ description: >
   0.5 rad/s: 10 m/s, Re ~ 1.7e5) in a 3 m/s crosswind. The plant's CN carries
   (1 + eps sin(k Re/1e5) sin(4 alpha)): run i takes eps = [0, 0.1, 0.3][i mod 3] and
   k = [5, 50][i mod 2], so each block of 6 runs is the 6 combinations (8 runs each), and a random start within
-  1 m of the helix in each axis, at its velocity.
+  1 m of the helix in each axis, at its velocity. The plant's mass, inertia and lever factors
+  (model.plant_error) are sampled too, at 1 here; the reproduction's further blocks widen them to
+  U(0.9, 1.1) and add sensor noise, actuator lag and sampled control (docs/chapter7.md#robustness).
 scenario:
   model:
     type: symmetric-vtol
@@ -54,4 +56,9 @@ sampling:
   - {type: uniform, key: initial_state.lambda_x, low: -1, high: 1}
   - {type: uniform, key: initial_state.lambda_y, low: -1, high: 1}
   - {type: uniform, key: initial_state.lambda_z, low: -1, high: 1}
+  # the plant's parameter error (docs/realism.md#plant-error): 1 here (none); `vtolkit reproduce chapter7`
+  # widens these three to U(0.9, 1.1) in its second and third blocks (sampling.5-7.low/high)
+  - {type: uniform, key: model.plant_error.mass, low: 1, high: 1}
+  - {type: uniform, key: model.plant_error.inertia, low: 1, high: 1}
+  - {type: uniform, key: model.plant_error.lever, low: 1, high: 1}
 metrics: [cost_mu, peak_mu, final_mu, cost_thrust, cost_torque, cost_u2]

@@ -4,6 +4,20 @@
 #include "registry/registry.hpp"
 
 namespace vtolkit::app {
+namespace {
+/// model.plant_error (6DOF models; docs/realism.md#plant-error): the plant's parameters as multiples of
+/// the model's, which the controllers keep.
+std::vector<ParamSpec> plant_error_specs() {
+  using param::num;
+  return {num("plant_error.mass", "1", "-",
+              "factor on the plant's mass (the controllers keep model.mass): parameter error", 0.0, true, 10.0),
+          num("plant_error.inertia", "1", "-",
+              "factor on the plant's principal moments (the controllers keep model.inertia.*)", 0.0, true, 10.0),
+          num("plant_error.lever", "1", "-",
+              "factor on the plant's lever l of the lateral force (the controllers keep model.eccentricity)", 0.0,
+              true, 10.0)};
+}
+}  // namespace
 namespace param {
 
 ParamSpec num(std::string key, std::string def, std::string units, std::string meaning,
@@ -114,6 +128,7 @@ std::vector<ComponentSpec> build() {
                     "no coupling)"),
                 nonnegative("quaternion_gain", "1.0", "1/s",
                             "re-normalisation gain k of q' = q (0, Omega)/2 + k (1 - |q|^2) q")}});
+  for (const ParamSpec& p : plant_error_specs()) v.back().params.push_back(p);   // model.plant_error
   for (const ParamSpec& p : aero_param_specs()) v.back().params.push_back(p);  // model.aero (2.49)-(2.57)
   v.push_back({"model", "symmetric-vtol",
                "Symmetric (ducted-fan) VTOL: Ixx = Iyy, lateral thrusts Tx, Ty a distance l below the "
@@ -127,6 +142,7 @@ std::vector<ComponentSpec> build() {
                 positive("eccentricity", "0.1", "m", "l: Tx, Ty act a distance l below the CG"),
                 nonnegative("quaternion_gain", "1.0", "1/s",
                             "re-normalisation gain k of q' = q (0, Omega)/2 + k (1 - |q|^2) q")}});
+  for (const ParamSpec& p : plant_error_specs()) v.back().params.push_back(p);   // model.plant_error
   for (const ParamSpec& p : aero_param_specs()) v.back().params.push_back(p);  // model.aero (2.49)-(2.57)
   v.push_back({"initial_state", "",
                "Initial state, in control-point coordinates (lambda_*, sigma_*) or CG coordinates "

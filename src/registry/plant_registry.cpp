@@ -239,7 +239,18 @@ PvtolAppPlant make_pvtol_plant(const Scenario& s) {
 
 RigidBodyAppPlant make_rigid_body_plant(const Scenario& s) {
   RigidBodyAppPlant p;
-  p.params = make_vtol6_params(s.model);
+  // the plant's own parameters: the model's times model.plant_error (docs/realism.md#plant-error; the
+  // controllers read the model's). The control point stays the model's c: the body point the reference
+  // and the metrics are about, and the one every controller tracks.
+  ModelConfig truth = s.model;
+  (void)rigid_body_of(truth);  // throws without rigid-body parameters
+  RigidBodyModelConfig& rb = *truth.rigid_body;
+  rb.mass *= rb.plant_error.mass;
+  rb.Ixx *= rb.plant_error.inertia;
+  rb.Iyy *= rb.plant_error.inertia;
+  rb.Izz *= rb.plant_error.inertia;
+  rb.eccentricity *= rb.plant_error.lever;
+  p.params = make_vtol6_params(truth);
   configure_aero(p, s.model.aero.get());
   p.control_point_offset = control_point_offset(s.model);
   return p;

@@ -273,6 +273,10 @@ const std::vector<NumericKey>& numeric_keys() {
       {"model.inertia.yy", [](Scenario& s, double v) { Rb::model(s).Iyy = v; }},
       {"model.inertia.zz", [](Scenario& s, double v) { Rb::model(s).Izz = v; }},
       {"model.eccentricity", [](Scenario& s, double v) { Rb::model(s).eccentricity = v; }},
+      // the plant's parameter error (docs/realism.md#plant-error): the plant's only
+      {"model.plant_error.mass", [](Scenario& s, double v) { Rb::model(s).plant_error.mass = v; }},
+      {"model.plant_error.inertia", [](Scenario& s, double v) { Rb::model(s).plant_error.inertia = v; }},
+      {"model.plant_error.lever", [](Scenario& s, double v) { Rb::model(s).plant_error.lever = v; }},
       // initial state: names shared by the PVTOL (values[]) and the 6DOF models (rigid_body),
       // set on the one the scenario has; then the 6DOF-only and the PVTOL-only names
       {"initial_state.lambda_x", [](Scenario& s, double v) { Rb::state(s, 0, &RbState::position, 0, v); }},
@@ -573,6 +577,9 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
       rb.Izz = get("inertia.zz");
       rb.eccentricity = get("eccentricity");
       rb.quaternion_gain = get("quaternion_gain");
+      rb.plant_error.mass = get("plant_error.mass");
+      rb.plant_error.inertia = get("plant_error.inertia");
+      rb.plant_error.lever = get("plant_error.lever");
       sc.model.rigid_body = rb;
       AeroModelConfig aero = parse_aero_config(v, P.source(), [&](const YAML::Node& at, const std::string& key,
                                                                   const std::string& message) { P.fail(at, key, message); });

@@ -28,6 +28,12 @@ struct RigidBodyModelConfig {
   double Ixx = 0.02, Iyy = 0.02, Izz = 0.01;  ///< principal inertia [kg m^2] (symmetric: Iyy = Ixx)
   double eccentricity = 0.1;                  ///< l [m] of E (2.38)
   double quaternion_gain = 1.0;               ///< [1/s]
+  /// model.plant_error: factors on the plant's own mass, inertia (all three moments) and lever l.
+  /// The plant flies m f_m, I f_I, l f_l; every controller keeps mass, inertia.*, eccentricity as
+  /// its model (docs/realism.md#plant-error). 1: the plant is the model, bit for bit.
+  struct PlantError {
+    double mass = 1.0, inertia = 1.0, lever = 1.0;
+  } plant_error{};
 };
 
 struct ModelConfig {
