@@ -7,7 +7,9 @@
 //                       Jacobian directions, the 3x3 cofactor inverse) and, for scale, with the drag model off;
 //   * FilterController: one whole evaluation of FilterBacksteppingController (filter-backstepping,
 //                       docs/chapter7_filter.md: the drag once, at order zero), with and without the drag.
-// Each controller benchmark reports sizeof(controller) and Memory::size (numbers of state) as counters.
+// The controller benchmarks time compute_inputs (the closed loop's integration path); the
+// ...WithDiagnostics ones compute (the recorded samples: the filter design then solves its two 4x4
+// Lyapunov equations (7f.9) for V). Each controller benchmark reports sizeof(controller) and Memory::size (numbers of state) as counters.
 // First-order cylinder model, Re from the speed; 256 random motions / states (|v| <= 15 m/s), cycled.
 //
 //   ./build/release/bench/vtolkit_bench --benchmark_filter='FullBackstepping' --benchmark_min_time=0.3
@@ -135,7 +137,8 @@ FilterBacksteppingController<double, Model> filter_controller(bool aero_on) {
 }
 
 template <class Controller>
-void controller_bench(benchmark::State& st, const Controller& k, const typename Controller::Memory& mem) {
+void controller_bench(benchmark::State& st, const Controller& k, const typename Controller::Memory& mem,
+                      bool diagnostics = false) {
   std::array<RigidBodyKinematics<double>, kCount> states{};
   std::mt19937_64 rng(4);
   for (auto& s : states) {
@@ -150,7 +153,9 @@ void controller_bench(benchmark::State& st, const Controller& k, const typename 
   }
   std::size_t i = 0, singular = 0;
   for (auto _ : st) {
-    const auto out = k.compute(double(i) * 1e-3, states[i & (kCount - 1)], mem);
+    // compute_inputs: what the closed loop calls on its integration path; compute adds the diagnostics
+    const auto out = diagnostics ? k.compute(double(i) * 1e-3, states[i & (kCount - 1)], mem)
+                                 : k.compute_inputs(double(i) * 1e-3, states[i & (kCount - 1)], mem);
     singular += out.singular;
     ++i;
     benchmark::DoNotOptimize(out);
@@ -179,7 +184,15 @@ void FullBackstepping_FilterController(benchmark::State& st) {
 void FullBackstepping_FilterControllerDragFree(benchmark::State& st) {
   controller_bench(st, filter_controller(false), filter_memory());
 }
+void FullBackstepping_ControllerWithDiagnostics(benchmark::State& st) {
+  controller_bench(st, controller(true), full_memory(), true);
+}
+void FullBackstepping_FilterControllerWithDiagnostics(benchmark::State& st) {
+  controller_bench(st, filter_controller(true), filter_memory(), true);
+}
 BENCHMARK(FullBackstepping_Controller);
+BENCHMARK(FullBackstepping_ControllerWithDiagnostics);
+BENCHMARK(FullBackstepping_FilterControllerWithDiagnostics);
 BENCHMARK(FullBackstepping_ControllerDragFree);
 BENCHMARK(FullBackstepping_FilterController);
 BENCHMARK(FullBackstepping_FilterControllerDragFree);
