@@ -11,6 +11,9 @@
   paired differences) with the win rate against a baseline
 - ``cascade6_histories(runs)``, ``path3d(runs)``: the 6DOF cascade of Chapter 5
 - ``states(runs, columns)``: any columns against time
+- ``chapter7_robustness(output_dir)``: the win rates of `vtolkit reproduce chapter7` against full
+  backstepping, per block of conditions, with 95% Wilson intervals (``chapter7_win_rates`` returns
+  the numbers)
 - ``save(fig, path)``: write atomically (temporary file + os.replace)
 
 `runs` is one run, a list of runs, or a dict label -> run. A run is a vtolkit.Result, the path of a
@@ -35,7 +38,7 @@ from matplotlib.patches import Circle
 
 __all__ = ["time_histories", "path", "virtual_control_plane", "monte_carlo", "win_rates", "save",
            "image_formats", "read_csv", "check_time_history_columns", "linear_response",
-           "desired_dynamics", "InputError", "Run"]
+           "desired_dynamics", "InputError", "Run", "chapter7_win_rates", "chapter7_robustness"]
 
 
 class InputError(ValueError):
@@ -1018,3 +1021,85 @@ def states(results, columns=None, *, tmax=None, ncols=4, title=None, fig=None):
 RUN_FIGURES = ("time_histories", "path", "virtual_control_plane", "cascade6_histories", "path3d", "states")
 
 __all__ += ["cascade6_histories", "path3d", "states"]
+
+
+# ---------------------------------------------------------------------------------------------
+# Chapter 7: the robustness reproduction (docs/chapter7.md#robustness)
+# ---------------------------------------------------------------------------------------------
+
+#: the blocks of conditions `vtolkit reproduce chapter7` writes, in its order (subdirectory, title)
+CHAPTER7_BLOCKS = (("robustness", "CN error"),
+                   ("robustness_parameters", "+ parameter error"),
+                   ("robustness_realistic", "+ noise, lag, 200 Hz"))
+
+
+def _wilson(wins, n, z=1.959963984540054):
+    """95% Wilson score interval of wins/n (as the reproduction prints it)."""
+    if n == 0:
+        return math.nan, math.nan
+    p = wins / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return max(0.0, c - h), min(1.0, c + h)
+
+
+def chapter7_win_rates(output_dir, *, baseline="full-backstepping",
+                       costs=("cost_mu", "cost_thrust", "cost_u2")):
+    """The paired win rates against `baseline` over the runs with a CN error (eps > 0) of each block
+    of `vtolkit reproduce chapter7 --output-dir OUTPUT_DIR` that is there:
+    {block: {cost: {controller: {"win_rate", "wins", "pairs", "low", "high", ...}}}} (low, high: the
+    95% Wilson interval). Raises InputError when no block is there."""
+    out = {}
+    for block, _ in CHAPTER7_BLOCKS:
+        path = os.path.join(os.fspath(output_dir), block, "runs.csv")
+        if not os.path.isfile(path):
+            continue
+        cols = _table(path)
+        eps = cols.get("model.aero.cn_error.epsilon")
+        if eps is None:
+            raise InputError(f"{path}: no column model.aero.cn_error.epsilon (not a chapter7 reproduction)")
+        keep = [i for i, e in enumerate(eps) if e > 0]
+        table = {k: [v[i] for i in keep] for k, v in cols.items()}
+        rates = win_rates(table, list(costs), baseline=baseline)
+        for by in rates.values():
+            for r in by.values():
+                r["low"], r["high"] = _wilson(r["wins"], r["pairs"])
+        out[block] = rates
+    if not out:
+        raise InputError(f"{os.fspath(output_dir)}: no runs.csv of a chapter7 block "
+                         f"({', '.join(b for b, _ in CHAPTER7_BLOCKS)})")
+    return out
+
+
+def chapter7_robustness(output_dir, *, baseline="full-backstepping",
+                        costs=("cost_mu", "cost_thrust", "cost_u2"), title=None, fig=None):
+    """Bars of the paired win rates against `baseline` (eps > 0), one panel per cost, one group per
+    controller, one bar per block of conditions, with the 95% Wilson intervals as error bars; 50%
+    marked. `output_dir` is that of `vtolkit reproduce chapter7`."""
+    rates = chapter7_win_rates(output_dir, baseline=baseline, costs=costs)
+    names = {"cost_mu": "tracking int|e|", "cost_thrust": "thrust effort int|T - mg|",
+             "cost_u2": "lateral effort int|u2|"}
+    titles = dict(CHAPTER7_BLOCKS)
+    blocks = list(rates)
+    fig = _new_figure(fig, figsize=(4.2 * len(costs), 4.2))
+    axes = fig.subplots(1, len(costs), squeeze=False)[0]
+    width = 0.8 / len(blocks)
+    for ax, cost in zip(axes, costs):
+        labels = list(rates[blocks[0]][cost])
+        for j, block in enumerate(blocks):
+            r = [rates[block][cost][c] for c in labels]
+            x = np.arange(len(labels)) + (j - (len(blocks) - 1) / 2) * width
+            y = np.array([v["win_rate"] for v in r])
+            err = np.array([[v["win_rate"] - v["low"] for v in r], [v["high"] - v["win_rate"] for v in r]])
+            ax.bar(x, 100 * y, width, yerr=100 * err, capsize=3, label=titles[block])
+        ax.axhline(50, color="0.4", lw=0.8, ls="--")
+        ax.set_xticks(np.arange(len(labels)))
+        ax.set_xticklabels(labels, rotation=20, fontsize=8)
+        ax.set_ylim(0, 105)
+        ax.set_ylabel(f"wins against {baseline} [%]")
+        ax.set_title(names.get(cost, cost), fontsize=10)
+    axes[0].legend(fontsize=7, loc="lower left")
+    fig.suptitle(title or "Chapter 7 robustness: paired win rates under the CN error (95% Wilson)", fontsize=10)
+    fig.tight_layout()
+    return fig
