@@ -1099,7 +1099,7 @@ def chapter7_robustness(output_dir, *, baseline="full-backstepping",
         ax.set_ylim(0, 105)
         ax.set_ylabel(f"wins against {baseline} [%]")
         ax.set_title(names.get(cost, cost), fontsize=10)
-    axes[0].legend(fontsize=7, loc="lower left")
+    axes[-1].legend(fontsize=7, loc="upper center")
     fig.suptitle(title or "Chapter 7 robustness: paired win rates under the CN error (95% Wilson)", fontsize=10)
     fig.tight_layout()
     return fig

@@ -1,5 +1,5 @@
 // What filter-based backstepping tends to as its command filter's bandwidth omega_n grows
-// (docs/chapter7_filter.md section 7.3), measured on a plant both Chapter 7 laws are exact for: the
+// (docs/chapter7_filter.md section 7.2), measured on a plant both Chapter 7 laws are exact for: the
 // symmetric vehicle without drag (so the drag's airspeed, CG or control point, does not matter) and
 // wz = 0, on a climbing helix, from a start 1 m off at rest and upright.
 //
