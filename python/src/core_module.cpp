@@ -88,6 +88,11 @@ py::dict config_dict(const Scenario& s) {
     model["inertia"] = inertia;
     model["eccentricity"] = rb.eccentricity;
     model["quaternion_gain"] = rb.quaternion_gain;
+    py::dict plant_error;  // the plant's own parameters as factors of these (docs/realism.md#plant-error)
+    plant_error["mass"] = rb.plant_error.mass;
+    plant_error["inertia"] = rb.plant_error.inertia;
+    plant_error["lever"] = rb.plant_error.lever;
+    model["plant_error"] = plant_error;
     model["aero"] = s.model.aero && s.model.aero->enabled() ? s.model.aero->type : std::string("none");
   } else {
     model["epsilon"] = s.model.epsilon;

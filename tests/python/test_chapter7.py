@@ -50,3 +50,12 @@ def test_chapter7_robustness_draws_every_bar(reproduced, tmp_path):
 def test_an_empty_directory_is_an_input_error(tmp_path):
     with pytest.raises(plot.InputError, match="no runs.csv"):
         plot.chapter7_win_rates(tmp_path)
+
+
+def test_the_plant_error_is_in_the_typed_configuration(source_dir):
+    import vtolkit
+    ctrl = vtolkit.Controller(source_dir / "scenarios" / "chapter7" / "full_helix.yaml",
+                              **{"model.plant_error.mass": 1.05, "model.plant_error.lever": 0.95})
+    model = ctrl.config["model"]
+    assert model["plant_error"] == {"mass": 1.05, "inertia": 1.0, "lever": 0.95}
+    assert model["mass"] == 2.0  # the controller's model is unchanged
