@@ -83,10 +83,6 @@ Quaternion<S> yaw_quaternion(S yaw) noexcept {
   using std::sin;
   return {cos(yaw / S(2)), S(0), S(0), sin(yaw / S(2))};
 }
-template <class S>
-Quaternion<S> conjugate(const Quaternion<S>& q) noexcept {
-  return {q.w, -q.x, -q.y, -q.z};
-}
 
 /// The rigid body (2.30) about hover with heading yaw, in the error coordinates (p, v, phi, Omega).
 inline Linearisation<12, 4> vtol6_hover_linearisation(const Vtol6Params<double>& p, double yaw) noexcept {

@@ -183,6 +183,12 @@ Quaternion<S> operator*(const Quaternion<S>& a, const Quaternion<S>& b) noexcept
           a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
+/// The conjugate (w, -x, -y, -z): the inverse of a unit quaternion.
+template <class S>
+Quaternion<S> conjugate(const Quaternion<S>& q) noexcept {
+  return {q.w, -q.x, -q.y, -q.z};
+}
+
 /// q / |q| (re-normalisation).
 template <class S>
 Quaternion<S> normalised(const Quaternion<S>& q) noexcept {
