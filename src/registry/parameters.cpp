@@ -104,7 +104,11 @@ std::vector<ComponentSpec> build() {
                "x, y, z [m], vx, vy, vz [m/s], attitude (quaternion; roll, pitch, yaw [rad] of Rx Ry Rz), "
                "body rates omega_x, omega_y, omega_z [rad/s]; inputs Tz [N], tau [N m].",
                "(2.30) with the weight m g Ez, I (2.35), E (2.38) (the force below the CG, as (2.43))",
-               {positive("mass", "1.0", "kg", "vehicle mass m"),
+               {choice("preset", "none", {"none", "crazyflie"},
+                       "a named vehicle whose mass, inertia and eccentricity replace the defaults below (keys "
+                       "given still win): none | crazyflie: m = 0.03 kg, J = diag(1.43e-5, 1.43e-5, 2.89e-5) "
+                       "kg m^2, eccentricity 0, arm 0.046 m, total thrust <= 0.6 N (docs/baselines.md#crazyflie)"),
+                positive("mass", "1.0", "kg", "vehicle mass m (preset: its value)"),
                 positive("gravity", "9.81", "m/s^2", "gravitational acceleration g"),
                 positive("inertia.xx", "0.02", "kg m^2", "principal moment Ixx"),
                 positive("inertia.yy", "0.02", "kg m^2", "principal moment Iyy"),

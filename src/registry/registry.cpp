@@ -19,13 +19,14 @@ ControllerEntry lqr_hover_entry();               // lqr_hover_registration.cpp: 
 ControllerEntry full_backstepping_entry();       // full_backstepping_registration.cpp: Chapter 7
 ControllerEntry approximate_linearisation_entry();  // approximate_linearisation_registration.cpp: HSM 1992 (baseline)
 ControllerEntry filter_backstepping_entry();      // filter_backstepping_registration.cpp: Chapter 7
+ControllerEntry px4_cascade_entry();              // px4_cascade_registration.cpp: PX4-style cascade (baseline)
 
 const std::vector<ControllerEntry>& controller_registry() {
   static const std::vector<ControllerEntry> entries = {cascade_entry(), feedback_linearisation_entry(),
                                                        hover_pd_entry(), aero_cascade_entry(),
                                                        geometric_se3_entry(), lqr_hover_entry(),
                                                        approximate_linearisation_entry(), full_backstepping_entry(),
-                                                       filter_backstepping_entry()};
+                                                       filter_backstepping_entry(), px4_cascade_entry()};
   return entries;
 }
 

@@ -566,7 +566,18 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
     if (is_rigid_body_model(spec->name)) {  // section 2.4: SI parameters, defaults from the table
       RigidBodyModelConfig rb;
       const ComponentSpec& model_spec = *spec;  // (clang 14 cannot capture a structured binding)
-      auto get = [&](const char* key) { return Parser::number(v, key, default_number(model_spec, key)); };
+      // model.preset (vtol6): a named vehicle's values replace the table's defaults; keys given win
+      const std::string preset = Parser::str(v, "preset", "none");
+      const RigidBodyPreset* vehicle = find_rigid_body_preset(preset);
+      rb.preset = preset;
+      auto get = [&](const char* key) {
+        double def = default_number(model_spec, key);
+        if (vehicle)
+          for (const auto& [k, value] : vehicle->values)
+            if (k == key) def = value;
+        return Parser::number(v, key, def);
+      };
+      if (vehicle) rb.thrust_max = vehicle->thrust_max, rb.arm = vehicle->arm;
       rb.mass = get("mass");
       rb.Ixx = get("inertia.xx");
       rb.Iyy = spec->find("inertia.yy") ? get("inertia.yy") : rb.Ixx;  // symmetric: Iyy = Ixx
@@ -725,6 +736,24 @@ Scenario parse(const YAML::Node& root_in, const std::string& source,
 }
 
 }  // namespace
+
+const std::vector<RigidBodyPreset>& rigid_body_presets() {
+  // Crazyflie 2.x class (docs/baselines.md#crazyflie): four rotors on arms of 46 mm, 30 g, about
+  // 0.15 N per rotor; a quadrotor has no lateral force from its torques, so eccentricity 0.
+  static const std::vector<RigidBodyPreset> p = {
+      {"crazyflie",
+       "Crazyflie-class nano quadrotor: m = 0.03 kg, J = diag(1.43e-5, 1.43e-5, 2.89e-5) kg m^2, arm 0.046 m, "
+       "total thrust <= 0.6 N, no input coupling",
+       {{"mass", 0.03}, {"inertia.xx", 1.43e-5}, {"inertia.yy", 1.43e-5}, {"inertia.zz", 2.89e-5}, {"eccentricity", 0.0}},
+       0.6,
+       0.046}};
+  return p;
+}
+const RigidBodyPreset* find_rigid_body_preset(const std::string& name) {
+  for (const auto& p : rigid_body_presets())
+    if (p.name == name) return &p;
+  return nullptr;
+}
 
 void apply_overrides(YAML::Node root, const std::vector<Override>& overrides) {
   for (const auto& o : overrides) apply_override(root, o);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -28,7 +29,21 @@ struct RigidBodyModelConfig {
   double Ixx = 0.02, Iyy = 0.02, Izz = 0.01;  ///< principal inertia [kg m^2] (symmetric: Iyy = Ixx)
   double eccentricity = 0.1;                  ///< l [m] of E (2.38)
   double quaternion_gain = 1.0;               ///< [1/s]
+  std::string preset = "none";                ///< model.preset (vtol6): the named vehicle the defaults came from
+  /// The preset vehicle's total thrust limit [N] and rotor arm [m] (infinite, 0 without a preset): data
+  /// for the controllers' defaults (px4-cascade's thrust.full); the plant's limits are `actuators`.
+  double thrust_max = std::numeric_limits<double>::infinity(), arm = 0;
 };
+
+/// A named 6DOF vehicle (model.preset): model keys with their values, and its rotor data.
+struct RigidBodyPreset {
+  std::string name, description;
+  std::vector<std::pair<std::string, double>> values;  ///< model keys (mass, inertia.xx, ...)
+  double thrust_max = 0, arm = 0;                      ///< [N] total, [m] rotor to CG
+};
+/// The presets of model.preset (docs/baselines.md#crazyflie).
+const std::vector<RigidBodyPreset>& rigid_body_presets();
+const RigidBodyPreset* find_rigid_body_preset(const std::string& name);
 
 struct ModelConfig {
   std::string type = "pvtol";
