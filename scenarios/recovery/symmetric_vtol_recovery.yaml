@@ -6,7 +6,7 @@ description: >
   uniform in the ball of 5 m and its velocity in the ball of 2 m/s; hover at the origin. The
   thesis's Chapter 5 cascades (plain, saturated and dynamic virtual control; conventional, modified
   non-negative and weighted non-negative thrust; all poles at -1) against the geometric SE(3)
-  tracker (Lee et al. 2010) and LQR about hover with their default gains. Paired: every
+  tracker (Lee et al. 2010), LQR about hover and the PX4-style cascade with their default gains. Paired: every
   controller flies the same starts. Recovered: inside the hover set (simulation.recovery_*) from
   then to the end of the 30 s run.
 scenario: symmetric_vtol.yaml
@@ -17,6 +17,7 @@ controllers:
   cascade/dynamic-weighted-nonnegative: {virtual_control: dynamic, attitude_error: sphere, thrust_law: weighted-nonnegative, weight_ratio: 4, yaw_damping: 0.02, gains: {c11: 1, c12: 2, c21: 1, c22: 2, d1: 1, d2: 2}}
   se3-geometric: {type: se3-geometric}
   lqr-hover: {type: lqr-hover}
+  px4-cascade: {type: px4-cascade}
 runs: 200
 seed: 2026
 sampling:

@@ -9,6 +9,8 @@
 //   * anti-windup: the vertical velocity integrator and the rate integrator stop growing while
 //     their stage is saturated in the direction of the error, and grow otherwise; the horizontal
 //     one follows the tracking rule; the sampled-data clamps hold;
+//   * the tail of a small horizontal step decays at the slow pole of the linearised translational
+//     loop (the root computed here from the gains);
 //   * the closed loop settles from moderate starts on the thesis vehicle and the Crazyflie preset
 //     (continuous and sampled at 250 Hz), and SE(3) flies the preset too.
 #include <gtest/gtest.h>
@@ -262,6 +264,27 @@ TEST(Px4Cascade, SettlesFromModerateStartsOnTheThesisVehicleAndTheCrazyflie) {
         EXPECT_LT(r.metric_or_nan("final_error_cg"), 0.05);  // from peaks of 1.4 to 6.8 m, m/s
         EXPECT_LT(r.metric_or_nan("final_tilt"), 0.01);
       }
+}
+
+TEST(Px4Cascade, TheTailOfAHorizontalStepDecaysAtTheSlowPoleOfTheLinearisedLoop) {
+  // Ideal attitude, about hover: x'' = a, a = Kpv (Kpp (-x) - x') + i - Kdv x''' (D of the velocity),
+  // i' = Kiv (Kpp (-x) - x'): (1 + Kdv) s^3 + Kpv s^2 + (Kpv Kpp + Kiv) s + Kiv Kpp = 0
+  const double kpp = 0.95, kpv = 1.8, kiv = 0.4, kdv = 0.2;
+  auto p = [&](double s) { return (1 + kdv) * s * s * s + kpv * s * s + (kpv * kpp + kiv) * s + kiv * kpp; };
+  double lo = -1, hi = 0;  // p(-1) < 0 < p(0): the real root by bisection
+  for (int i = 0; i < 100; ++i) (p(0.5 * (lo + hi)) < 0 ? lo : hi) = 0.5 * (lo + hi);
+  const double pole = 0.5 * (lo + hi);  // -0.213
+  const app::Scenario s = app::load_scenario_text(
+      "model: {type: vtol6, eccentricity: 0}\ncontroller: {type: px4-cascade}\ninitial_state: {x: 0.2}\n"
+      "simulation: {duration: 30, sample_period: 0.5}\n",
+      "<px4-pole>");
+  const app::RunResult r = app::run_scenario(s, true);
+  ASSERT_EQ(r.report.status, RunStatus::ok);
+  const std::size_t x = r.series.column("x");
+  const double x20 = r.series.at(40, x), x30 = r.series.at(60, x);
+  ASSERT_GT(x20, 0);
+  ASSERT_GT(x30, 0);
+  EXPECT_NEAR(std::log(x30 / x20) / 10, pole, 0.01 * std::abs(pole));  // the attitude loop's lag: < 1%
 }
 
 TEST(Px4Cascade, CrazyfliePresetAndSe3HoversOnIt) {
