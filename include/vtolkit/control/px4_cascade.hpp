@@ -14,7 +14,7 @@
 //                   a_xy,produced = T_xy g / h, applied when |a_xy| > |a_xy,produced|
 //   attitude P      Rd = [y_c x b_d / |.|, b_d x (..), b_d] with b_d = T/|T|, y_c = (-sin yaw, cos yaw, 0);
 //                   reduced attitude q_red = q_rot(R ez -> b_d) (x) q, yaw mixed in by the weight w:
-//                   q_mix = conj(q_red) (x) q_d = (cos a, 0, 0, sin a) -> (cos w a, 0, 0, sin w a);
+//                   q_mix = conj(q_red) (x) q_d = (cos a, 0, 0, sin a) -> (cos w a, 0, 0, sin w a), a = beta/2;
 //                   q_cmd = q_red (x) q_mix'; e_q = 2 sgn(q_e,w) vec(q_e), q_e = conj(q) (x) q_cmd;
 //                   Omega_sp = (K_roll, K_pitch, K_yaw / w) e_q, clamped per axis (Brescianini et al. 2013)
 //   rate PID        u = Kp_rate e_w + i_w - Kd_rate Omega_f', e_w = Omega_sp - Omega, u clamped to [-1, 1];
@@ -108,7 +108,7 @@ template <class S>
 struct Px4ThrustSetpoint {
   Vec3<S> thrust = Vec3<S>::Zero();  ///< T, normalised (|T| = 1 is the full thrust)
   S vertical_desired{0};             ///< T_z before its clamp
-  int vertical_saturation = 0;       ///< +1: T_z clamped to T_max, -1: to T_min, 0: inside
+  int vertical_saturation = 0;       ///< +1: T_z clamped to T_max, -1: to T_min (or the collective to T_min), 0: inside
   bool horizontal_saturated = false; ///< |T_xy| cut to sqrt(T_max^2 - T_z^2)
   bool tilt_limited = false;         ///< the direction was tilted back to tilt_max
 };
@@ -135,14 +135,13 @@ bool px4_limit_tilt(Vec3<S>& b, S tilt_max) noexcept {
 /// the horizontal part, tilt limit, collective from the vertical part, then thrust priority.
 template <class S>
 Px4ThrustSetpoint<S> px4_thrust_setpoint(const Vec3<S>& a, S gravity, const Px4CascadeGains<S>& g) noexcept {
-  using std::max;
   using std::sqrt;
   Px4ThrustSetpoint<S> out;
   Vec3<S> b(a.x(), a.y(), gravity);
   b = b / sqrt(b.squaredNorm());
   out.tilt_limited = px4_limit_tilt(b, g.tilt_max);
   S c = g.hover_thrust * (S(1) + a.z() / gravity) / b.z();  // so that T_z = h (1 + a_z/g)
-  c = max(c, g.thrust_min);
+  if (c < g.thrust_min) c = g.thrust_min, out.vertical_saturation = -1;  // the collective's floor
   Vec3<S> T = b * c;
   out.vertical_desired = T.z();
   if (T.z() > g.thrust_max) T.z() = g.thrust_max, out.vertical_saturation = 1;
@@ -202,11 +201,8 @@ Mat3<S> px4_desired_rotation(const Vec3<S>& bd, S yaw) noexcept {
 /// attitude error; w = 0: the reduced one, yaw left free).
 template <class S>
 Px4AttitudeError<S> px4_attitude_error(const Quaternion<S>& q_in, const Quaternion<S>& qd_in, S w) noexcept {
-  using std::acos;
-  using std::asin;
+  using std::atan2;
   using std::cos;
-  using std::max;
-  using std::min;
   using std::sin;
   using std::sqrt;
   Px4AttitudeError<S> e;
@@ -223,10 +219,12 @@ Px4AttitudeError<S> px4_attitude_error(const Quaternion<S>& q_in, const Quaterni
   } else {
     e.reduced = qd;  // z and zd (nearly) opposite: the shortest rotation is ill-defined; the full attitude
   }
-  // q_mix = conj(q_red) (x) q_d turns about the body z axis only; scale its angle by w
+  // q_mix = conj(q_red) (x) q_d turns about the body z axis only, by beta with q_mix = (cos beta/2,
+  // 0, 0, sin beta/2), |beta| <= pi (w >= 0); scale beta by w. atan2 rather than acos(w) and
+  // asin(z): the same angle, well conditioned near beta = 0 (in float too).
   const Quaternion<S> mix = canonical_quaternion(conjugate(e.reduced) * qd);
-  const S mw = min(max(mix.w, S(-1)), S(1)), mz = min(max(mix.z, S(-1)), S(1));
-  e.command = e.reduced * Quaternion<S>{cos(w * acos(mw)), S(0), S(0), sin(w * asin(mz))};
+  const S half = atan2(mix.z, mix.w);
+  e.command = e.reduced * Quaternion<S>{cos(w * half), S(0), S(0), sin(w * half)};
   const Quaternion<S> qe = canonical_quaternion(conjugate(q) * e.command);
   e.error = Vec3<S>(qe.x, qe.y, qe.z) * S(2);
   return e;
