@@ -12,7 +12,7 @@ BASELINES = sorted((REPO / "scenarios" / "baselines").glob("*.yaml"))
 def test_every_baseline_is_listed():
     r = run_cli("list")
     assert r.returncode == 0, r.stderr
-    for name in ("se3-geometric", "lqr-hover", "approximate-linearisation"):
+    for name in ("se3-geometric", "lqr-hover", "approximate-linearisation", "px4-cascade"):
         assert name in r.stdout, name
 
 
