@@ -148,7 +148,9 @@ TEST(Px4Cascade, AttitudeErrorEqualsTheDirectQuaternionComputation) {
       const Qd cmd = q_red * Qd(Eigen::AngleAxisd(w * yaw, V3::UnitZ()));
       const V3 expected = error_of(q.conjugate() * cmd);
       EXPECT_LT((V3(e.error) - expected).norm(), 1e-9) << "w = " << w;
-      if (w == 1.0) EXPECT_LT((V3(e.error) - error_of(q.conjugate() * qd)).norm(), 1e-9);  // full error
+      if (w == 1.0) {
+        EXPECT_LT((V3(e.error) - error_of(q.conjugate() * qd)).norm(), 1e-9);  // full error
+      }
       if (w == 0.0) {
         EXPECT_LT(std::abs(e.error.z()), 1e-9);  // reduced: the thrust axis only
         const double alpha = std::acos(std::clamp(z.dot(zd), -1.0, 1.0));
