@@ -6,7 +6,8 @@ description: >
   uniform in the ball of 5 m and its velocity in the ball of 2 m/s; hover at the origin. The
   thesis's Chapter 5 cascades (plain, saturated and dynamic virtual control; conventional, modified
   non-negative and weighted non-negative thrust; all poles at -1) against the geometric SE(3)
-  tracker (Lee et al. 2010), LQR about hover and the PX4-style cascade with their default gains. Paired: every
+  tracker (Lee et al. 2010), LQR about hover and the PX4-style cascade with their default gains, and
+  the Chapter 7 laws (full backstepping with dynamic extension, filter-based backstepping) with theirs. Paired: every
   controller flies the same starts. Recovered: inside the hover set (simulation.recovery_*) from
   then to the end of the 30 s run.
 scenario: symmetric_vtol.yaml
@@ -18,6 +19,8 @@ controllers:
   se3-geometric: {type: se3-geometric}
   lqr-hover: {type: lqr-hover}
   px4-cascade: {type: px4-cascade}
+  full-backstepping: {type: full-backstepping}
+  filter-backstepping: {type: filter-backstepping}
 runs: 200
 seed: 2026
 sampling:
