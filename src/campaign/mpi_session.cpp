@@ -27,7 +27,11 @@ constexpr const char* kModuleName = "vtolkit_mpi.so";
 /// to it (an installed one): the directories tried, and the first file that exists.
 const MpiModule& load_module() {
   std::error_code ec;
-  const fs::path exe_dir = fs::canonical("/proc/self/exe", ec).parent_path();
+  const fs::path exe = fs::canonical("/proc/self/exe", ec);
+  // never fall back to the working directory: a module found there would be loaded RTLD_GLOBAL
+  if (ec) throw std::runtime_error("cannot find the vtolkit executable (/proc/self/exe: " + ec.message() +
+                                   ") to look for the MPI module beside it");
+  const fs::path exe_dir = exe.parent_path();
   std::string tried;
   for (const fs::path& dir : {exe_dir, exe_dir / VTOLKIT_MPI_MODULE_DIR}) {
     const fs::path file = dir / kModuleName;
