@@ -11,6 +11,7 @@ a partial file that already holds every run.
 from __future__ import annotations
 
 import random
+import re
 import signal
 import subprocess
 import time
@@ -59,6 +60,12 @@ def test_interrupted_and_resumed_campaign_is_byte_identical(tmp_path):
         _, err = p.communicate(timeout=60)
         if p.returncode == 0:
             break  # it finished before the signal
+        last = (err.strip().splitlines() or [""])[-1]
+        if p.returncode == -sig and re.fullmatch(r"[0-9.e+-]+ s( \([0-9.e+-]+ runs/s\))?", last):
+            # the campaign had finished and printed its closing line: the signal landed during the
+            # exit, after the outputs were committed, and its default action ended it (the resumed run is
+            # shorter than `full`, so a late delay can miss it); the final comparison still applies
+            break
         landed[sig] += 1
         if sig == signal.SIGKILL:
             assert p.returncode == -signal.SIGKILL, (p.returncode, err)
